@@ -1,0 +1,210 @@
+"""Batched, differentiable forward kinematics in torch, read off a compiled MuJoCo model.
+
+:class:`KinematicChain` walks the kinematic tree of any ``mujoco.MjModel`` from a root body down
+to a tip site and replays MuJoCo's own ``mj_kinematics`` recursion in torch (hinge, slide, ball
+and free joints; several joints per body), so any MJCF serial chain works, not only ours.
+
+Effector state (9-D): position (3), linear velocity (3) and orientation encoded as the rotation
+vector of ``R @ R_home.T`` (3): the world-frame rotation taking the effector from its home
+orientation (the one at the model's ``qpos0``) to the current one. It is continuous and smooth for
+every orientation less than 180 degrees from home and has no wrap-around such as Euler angles
+have at +-180 degrees; any 3-D encoding of SO(3) must be discontinuous somewhere (SO(3) does not
+embed in R^3), and this one puts that place as far from home as rotations go.
+"""
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import torch
+
+from unn_rl.modules.rotations import axis_angle_to_matrix, matrix_to_rotvec, quat_to_matrix
+
+_FREE, _BALL = int(mujoco.mjtJoint.mjJNT_FREE), int(mujoco.mjtJoint.mjJNT_BALL)
+_SLIDE, _HINGE = int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)
+EFFECTOR_STATE_DIM = 9
+ORIENTATION_ENCODING = "rotvec_from_home"
+
+
+def _rotate(rot: torch.Tensor, vec: torch.Tensor) -> torch.Tensor:
+    return torch.einsum("...ij,...j->...i", rot, vec)
+
+
+class KinematicChain(torch.nn.Module):
+    """Forward kinematics and Jacobian of the chain from ``root_body`` to ``tip_site``.
+
+    The chain's joint coordinates are the ``qpos`` (resp. ``qvel``) entries of the joints on the
+    path, in path order: ``qpos_indices`` and ``dof_indices`` locate them in MuJoCo's vectors.
+
+    Args:
+        model: a compiled MuJoCo model.
+        tip_site: name of the site whose pose is computed.
+        root_body: name of the body the pose is expressed in; the world when None. Joints of the
+            root body and above are not part of the chain.
+        dtype: floating dtype of the computation (the model's float64 numbers are cast once, here).
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        tip_site: str,
+        root_body: str | None = None,
+        dtype: torch.dtype = torch.float32,
+    ):
+        super().__init__()
+        site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, tip_site)
+        if site_id < 0:
+            sites = [model.site(i).name for i in range(model.nsite)]
+            raise ValueError(f"tip site {tip_site!r} not in model; sites: {sites}")
+        root_id = 0
+        if root_body is not None:
+            root_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, root_body)
+            if root_id < 0:
+                raise ValueError(f"root body {root_body!r} not in model")
+        path, body = [], int(model.site_bodyid[site_id])
+        while body != root_id:
+            if body == 0:
+                raise ValueError(f"root body {root_body!r} is not an ancestor of site {tip_site!r}")
+            path.append(body)
+            body = int(model.body_parentid[body])
+        path.reverse()
+
+        self.tip_site, self.root_body = tip_site, root_body
+        # The chain is a short program over bodies; its numbers are buffers so .to(device) applies.
+        self._bodies: list[list[tuple[int, int, int]]] = []  # per body: (type, q offset, joint row)
+        body_pos, body_rot, axes, anchors, qpos0 = [], [], [], [], []
+        qpos_indices, dof_indices, self.joint_names = [], [], []
+        q_offset = 0
+        for b in path:
+            quat = model.body_quat[b]
+            body_pos.append(model.body_pos[b])
+            body_rot.append(quat_to_matrix(torch.as_tensor(quat, dtype=torch.float64)).numpy())
+            joints = []
+            for j in range(model.body_jntadr[b], model.body_jntadr[b] + model.body_jntnum[b]):
+                jtype = int(model.jnt_type[j])
+                nq = {_FREE: 7, _BALL: 4}.get(jtype, 1)
+                nv = {_FREE: 6, _BALL: 3}.get(jtype, 1)
+                joints.append((jtype, q_offset, len(axes)))
+                axes.append(model.jnt_axis[j])
+                anchors.append(model.jnt_pos[j])
+                qpos0.append(model.qpos0[model.jnt_qposadr[j]] if nq == 1 else 0.0)
+                qpos_indices += range(model.jnt_qposadr[j], model.jnt_qposadr[j] + nq)
+                dof_indices += range(model.jnt_dofadr[j], model.jnt_dofadr[j] + nv)
+                self.joint_names.append(model.joint(j).name)
+                q_offset += nq
+            self._bodies.append(joints)
+        if not dof_indices:
+            raise ValueError(f"no joint between {root_body or 'world'!r} and site {tip_site!r}")
+
+        def buffer(name, value):
+            self.register_buffer(name, torch.as_tensor(np.asarray(value), dtype=dtype), persistent=False)
+
+        buffer("body_pos", np.array(body_pos))
+        buffer("body_rot", np.array(body_rot))
+        buffer("joint_axis", np.array(axes))
+        buffer("joint_pos", np.array(anchors))
+        buffer("joint_qpos0", np.array(qpos0))
+        buffer("site_pos", model.site_pos[site_id])
+        buffer("site_rot", quat_to_matrix(torch.as_tensor(model.site_quat[site_id], dtype=torch.float64)).numpy())
+        self.register_buffer("qpos_indices", torch.tensor(qpos_indices), persistent=False)
+        self.register_buffer("dof_indices", torch.tensor(dof_indices), persistent=False)
+        home_q = torch.as_tensor(model.qpos0[qpos_indices], dtype=dtype)
+        with torch.no_grad():
+            _, home_rot, _ = self._kinematics(home_q, jacobian=False)
+        self.register_buffer("home_rot", home_rot, persistent=False)
+
+    @property
+    def nq(self) -> int:
+        """Number of position coordinates of the chain."""
+        return len(self.qpos_indices)
+
+    @property
+    def nv(self) -> int:
+        """Number of velocity coordinates (DoF) of the chain."""
+        return len(self.dof_indices)
+
+    def _kinematics(self, qpos: torch.Tensor, jacobian: bool):
+        dtype = self.body_pos.dtype
+        batch = qpos.shape[:-1]
+        pos = torch.zeros(*batch, 3, dtype=dtype, device=qpos.device)
+        rot = torch.eye(3, dtype=dtype, device=qpos.device).expand(*batch, 3, 3)
+        dof_axes, dof_anchors, dof_slides = [], [], []  # per DoF: world axis, anchor, is_translation
+        for k, joints in enumerate(self._bodies):
+            if joints and joints[0][0] == _FREE:
+                _, off, _ = joints[0]
+                pos, rot = qpos[..., off : off + 3], quat_to_matrix(qpos[..., off + 3 : off + 7])
+                eye = torch.eye(3, dtype=dtype, device=qpos.device).expand(*batch, 3, 3)
+                dof_axes += list(eye.unbind(-1)) + list(rot.unbind(-1))
+                dof_anchors += [pos] * 6
+                dof_slides += [True] * 3 + [False] * 3
+                continue
+            pos = pos + _rotate(rot, self.body_pos[k])
+            rot = rot @ self.body_rot[k]
+            for jtype, off, row in joints:
+                anchor = pos + _rotate(rot, self.joint_pos[row])
+                if jtype == _SLIDE:
+                    axis = _rotate(rot, self.joint_axis[row])
+                    pos = pos + axis * (qpos[..., off] - self.joint_qpos0[row])[..., None]
+                    dof_axes.append(axis), dof_anchors.append(anchor), dof_slides.append(True)
+                    continue
+                if jtype == _HINGE:
+                    rot = rot @ axis_angle_to_matrix(self.joint_axis[row], qpos[..., off] - self.joint_qpos0[row])
+                    dof_axes.append(_rotate(rot, self.joint_axis[row]))
+                    dof_anchors.append(anchor), dof_slides.append(False)
+                else:  # ball
+                    rot = rot @ quat_to_matrix(qpos[..., off : off + 4])
+                    dof_axes += list(rot.unbind(-1))
+                    dof_anchors += [anchor] * 3
+                    dof_slides += [False] * 3
+                pos = anchor - _rotate(rot, self.joint_pos[row])
+        tip_pos = pos + _rotate(rot, self.site_pos)
+        tip_rot = rot @ self.site_rot
+        if not jacobian:
+            return tip_pos, tip_rot, None
+        columns = []
+        for axis, anchor, slide in zip(dof_axes, dof_anchors, dof_slides):
+            if slide:
+                columns.append(torch.cat([axis, torch.zeros_like(axis)], dim=-1))
+            else:
+                columns.append(torch.cat([torch.linalg.cross(axis, tip_pos - anchor), axis], dim=-1))
+        return tip_pos, tip_rot, torch.stack(columns, dim=-1)
+
+    def forward(self, qpos: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Tip pose.
+
+        Args:
+            qpos: chain joint positions of shape (..., nq).
+
+        Returns:
+            Tip position (..., 3) and rotation matrix (..., 3, 3), in the root frame.
+        """
+        pos, rot, _ = self._kinematics(qpos.to(self.body_pos.dtype), jacobian=False)
+        return pos, rot
+
+    def pose_and_jacobian(self, qpos: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Tip pose and the 6 x nv Jacobian (linear rows first, then angular, root frame).
+
+        Args:
+            qpos: chain joint positions of shape (..., nq).
+
+        Returns:
+            Tip position (..., 3), rotation (..., 3, 3) and Jacobian (..., 6, nv).
+        """
+        return self._kinematics(qpos.to(self.body_pos.dtype), jacobian=True)
+
+    def orientation_encoding(self, rot: torch.Tensor) -> torch.Tensor:
+        """The continuous 3-D orientation encoding (see module docstring) of tip rotations."""
+        return matrix_to_rotvec(rot @ self.home_rot.transpose(-1, -2))
+
+    def effector_state(self, qpos: torch.Tensor, qvel: torch.Tensor) -> torch.Tensor:
+        """The 9-D effector state: position, linear velocity, orientation encoding.
+
+        Args:
+            qpos: chain joint positions (..., nq).
+            qvel: chain joint velocities (..., nv).
+
+        Returns:
+            Effector state of shape (..., 9).
+        """
+        pos, rot, jac = self.pose_and_jacobian(qpos)
+        linear_velocity = torch.einsum("...ij,...j->...i", jac[..., :3, :], qvel.to(jac.dtype))
+        return torch.cat([pos, linear_velocity, self.orientation_encoding(rot)], dim=-1)
