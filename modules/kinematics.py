@@ -21,8 +21,6 @@ from unn_rl.modules.rotations import axis_angle_to_matrix, matrix_to_rotvec, qua
 
 _FREE, _BALL = int(mujoco.mjtJoint.mjJNT_FREE), int(mujoco.mjtJoint.mjJNT_BALL)
 _SLIDE, _HINGE = int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)
-EFFECTOR_STATE_DIM = 9
-ORIENTATION_ENCODING = "rotvec_from_home"
 
 
 def _rotate(rot: torch.Tensor, vec: torch.Tensor) -> torch.Tensor:

@@ -1,0 +1,90 @@
+"""The learnable networks of the stages: MLPs with a squashed-Gaussian head.
+
+Every learned stage (task module, learned output module, vanilla PPO baseline) is a
+:class:`GaussianMLP`: an MLP over its concatenated inputs giving the pre-tanh mean ``loc`` of its
+output, and a state-independent ``log_std`` parameter. When the stage is trained, a TanhNormal of
+(loc, std) is sampled; when it runs frozen, its output is ``tanh(loc)`` (TanhNormal's deterministic
+sample), so one set of weights serves both. A network is rebuilt from its ``architecture`` dict.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import torch
+from torch import nn
+
+_ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU}
+
+
+def make_mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...], activation: str = "tanh") -> nn.Sequential:
+    """A plain MLP: Linear layers with ``activation`` between them and none after the last."""
+    layers, width = [], in_dim
+    for size in hidden:
+        layers += [nn.Linear(width, size), _ACTIVATIONS[activation]()]
+        width = size
+    layers.append(nn.Linear(width, out_dim))
+    return nn.Sequential(*layers)
+
+
+class GaussianMLP(nn.Module):
+    """MLP over concatenated inputs with a squashed-Gaussian output head.
+
+    Args:
+        in_dims: sizes of the inputs, concatenated in this order.
+        out_dim: size of the output.
+        hidden: hidden layer sizes.
+        activation: hidden activation, ``"tanh"`` as in the paper.
+        init_log_std: initial log standard deviation of the Gaussian head.
+    """
+
+    def __init__(
+        self,
+        in_dims: tuple[int, ...],
+        out_dim: int,
+        hidden: tuple[int, ...] = (128, 64),
+        activation: str = "tanh",
+        init_log_std: float = -0.5,
+    ):
+        super().__init__()
+        self.in_dims, self.out_dim, self.hidden, self.activation = tuple(in_dims), out_dim, tuple(hidden), activation
+        self.mlp = make_mlp(sum(self.in_dims), out_dim, self.hidden, activation)
+        self.log_std = nn.Parameter(torch.full((out_dim,), float(init_log_std)))
+        # A small last layer starts every policy near the centre of its output range.
+        with torch.no_grad():
+            self.mlp[-1].weight.mul_(0.1)
+            self.mlp[-1].bias.zero_()
+
+    @property
+    def architecture(self) -> dict[str, Any]:
+        """What :func:`build_network` needs to rebuild this network."""
+        return {"class": "GaussianMLP", "in_dims": list(self.in_dims), "out_dim": self.out_dim,
+                "hidden": list(self.hidden), "activation": self.activation}
+
+    def loc(self, *inputs: torch.Tensor) -> torch.Tensor:
+        """Pre-tanh mean of the output."""
+        return self.mlp(torch.cat(inputs, dim=-1))
+
+    def forward(self, *inputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Pre-tanh mean and standard deviation, for a TanhNormal."""
+        loc = self.loc(*inputs)
+        return loc, self.log_std.clamp(-5.0, 1.0).exp().expand_as(loc)
+
+
+class DeterministicHead(nn.Module):
+    """Runs a :class:`GaussianMLP` frozen: its output is ``tanh(loc)``."""
+
+    def __init__(self, network: GaussianMLP):
+        super().__init__()
+        self.network = network
+
+    def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
+        return torch.tanh(self.network.loc(*inputs))
+
+
+def build_network(architecture: dict[str, Any]) -> nn.Module:
+    """Rebuilds a network from its ``architecture`` dict (as stored by the module store)."""
+    arch = dict(architecture)
+    cls = arch.pop("class")
+    if cls != "GaussianMLP":
+        raise ValueError(f"unknown network class {cls!r} in architecture {architecture}")
+    return GaussianMLP(tuple(arch["in_dims"]), arch["out_dim"], tuple(arch["hidden"]), arch["activation"])
