@@ -84,3 +84,11 @@ def quat_to_rotvec(q: torch.Tensor) -> torch.Tensor:
 def matrix_to_rotvec(r: torch.Tensor) -> torch.Tensor:
     """Rotation vectors (..., 3) of rotation matrices (..., 3, 3)."""
     return quat_to_rotvec(matrix_to_quat(r))
+
+
+def rotvec_to_matrix(rotvec: torch.Tensor) -> torch.Tensor:
+    """Rotation matrices (..., 3, 3) of rotation vectors (..., 3)."""
+    angle = rotvec.norm(dim=-1)
+    safe = torch.where(angle < 1e-9, torch.ones_like(angle), angle)
+    axis = torch.where((angle < 1e-9)[..., None], torch.zeros_like(rotvec), rotvec / safe[..., None])
+    return axis_angle_to_matrix(axis, angle)

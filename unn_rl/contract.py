@@ -86,6 +86,11 @@ class StageContract:
                 if tuple(mine[key]) != tuple(theirs[key]):
                     raise ContractError(f"{what}: {side[:-5]} key {_key_str(key)!r} has shape {list(mine[key])} "
                                         f"in the module but {list(theirs[key])} in the pipeline")
+            # Networks concatenate their inputs in key order: the same keys in another order would
+            # feed each input to the wrong weights.
+            if list(mine) != list(theirs):
+                raise ContractError(f"{what}: {side[:-5]} keys are ordered {[_key_str(k) for k in mine]} in the "
+                                    f"module but {[_key_str(k) for k in theirs]} in the pipeline")
         for field in ("effector_encoding", "command_encoding", "control_rate"):
             if getattr(self, field) != getattr(expected, field):
                 raise ContractError(f"{what}: {field} is {getattr(self, field)!r} in the module but "

@@ -34,6 +34,11 @@ ACTION = "action"
 TASK_OBS = "task_obs"
 SAMPLE = "sample"
 SAMPLE_LOG_PROB = "sample_log_prob"
+# A stage's own intermediate keys, under the stage's name: a frozen stage's flat output, and a
+# trained stage's distribution parameters. None of them leaves the pipeline unless asked for.
+FLAT = "flat"
+LOC = "loc"
+SCALE = "scale"
 # Keys TorchRL itself writes and reads.
 REWARD = ("next", "reward")
 DONE, TERMINATED, TRUNCATED = "done", "terminated", "truncated"
@@ -72,6 +77,11 @@ def command(limb: str) -> NestedKey:
 def action(limb: str) -> NestedKey:
     """Key of a limb's joint action (the env's action key for that limb)."""
     return (limb, ACTION)
+
+
+def stage_key(stage: str, name: str) -> NestedKey:
+    """Key of one of a stage's own intermediate tensors (``FLAT``, ``LOC``, ``SCALE``)."""
+    return (stage, name)
 
 
 def sample(stage: str) -> NestedKey:

@@ -1,0 +1,62 @@
+"""Batched inverse kinematics: damped least squares with a null-space posture bias.
+
+Used by the Reacher primitive to get the reference configuration q_r of paper Eq. 6. The posture
+term pulls the solution, inside the Jacobian's null space, towards a preferred configuration
+(elbow up, knee back...): the bias that gives a robot module its character. We solve it ourselves
+because ``mink`` 1.3.0 stalled far from reachable targets with mujoco 4.0.1 (checked here), and
+a batched torch solver on our own FK serves every robot at once.
+"""
+from __future__ import annotations
+
+import torch
+
+from unn_rl.modules.kinematics import KinematicChain
+from unn_rl.modules.rotations import matrix_to_rotvec
+
+
+def solve_ik(
+    chain: KinematicChain,
+    target_pos: torch.Tensor,
+    target_rot: torch.Tensor,
+    q_init: torch.Tensor,
+    posture: torch.Tensor,
+    lower: torch.Tensor,
+    upper: torch.Tensor,
+    iterations: int = 60,
+    damping: float = 0.05,
+    orientation_weight: float = 0.3,
+    posture_gain: float = 0.2,
+) -> torch.Tensor:
+    """Joint positions reaching a target pose, biased towards a posture.
+
+    Args:
+        chain: the limb's kinematic chain (hinge and slide joints).
+        target_pos: (batch, 3) target positions.
+        target_rot: (batch, 3, 3) target orientations.
+        q_init: (batch, nq) starting joint positions.
+        posture: (nq,) or (batch, nq) preferred joint positions.
+        lower: (nq,) lower joint limits.
+        upper: (nq,) upper joint limits.
+        iterations: solver iterations.
+        damping: DLS damping.
+        orientation_weight: weight of the orientation error against the position error (m/rad).
+        posture_gain: step towards the posture per iteration, inside the null space.
+
+    Returns:
+        (batch, nq) joint positions within the limits.
+    """
+    q = q_init.clone()
+    weights = torch.tensor([1.0] * 3 + [orientation_weight] * 3, dtype=q.dtype)
+    eye6 = torch.eye(6, dtype=q.dtype)
+    eye_n = torch.eye(q.shape[-1], dtype=q.dtype)
+    for _ in range(iterations):
+        pos, rot, jac = chain.pose_and_jacobian(q)
+        error = torch.cat([target_pos - pos, matrix_to_rotvec(target_rot @ rot.transpose(-1, -2))], dim=-1)
+        jw = jac * weights[:, None]
+        jjt = jw @ jw.transpose(-1, -2) + damping**2 * eye6
+        pinv = jw.transpose(-1, -2) @ torch.linalg.inv(jjt)
+        dq = torch.einsum("bij,bj->bi", pinv, error * weights)
+        null = eye_n - pinv @ jw
+        dq = dq + torch.einsum("bij,bj->bi", null, posture_gain * (posture - q))
+        q = torch.minimum(torch.maximum(q + dq, lower), upper)
+    return q

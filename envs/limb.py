@@ -1,0 +1,92 @@
+"""A limb: one robot attached in a task's arena, with its joints, actuators and kinematic chain."""
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import torch
+
+from unn_rl import keys
+from unn_rl.envs.arena import AttachedRobot
+from unn_rl.envs.robot_builder import EFFECTOR_SITE
+from unn_rl.modules.kinematics import KinematicChain
+from unn_rl.modules.rotations import quat_to_matrix
+
+
+@dataclasses.dataclass
+class Limb:
+    """Where one robot's coordinates live in the compiled model, and how its action becomes ctrl.
+
+    Attributes:
+        name: the limb's key prefix in tensordicts (e.g. ``"arm"``, ``"left"``).
+        robot: the attached robot (config and name prefix).
+        chain: forward kinematics from the world to the limb's effector site.
+        qpos_indices: the limb's entries of ``qpos``.
+        dof_indices: the limb's entries of ``qvel``.
+        actuator_indices: the limb's actuators, in DoF order.
+        action_scale: ctrl per unit of normalised action, per actuator.
+    """
+
+    name: str
+    robot: AttachedRobot
+    chain: KinematicChain
+    qpos_indices: np.ndarray
+    dof_indices: np.ndarray
+    actuator_indices: np.ndarray
+    action_scale: np.ndarray
+
+    @classmethod
+    def from_model(cls, name: str, robot: AttachedRobot, model: mujoco.MjModel) -> "Limb":
+        """Locates an attached robot's joints and actuators in a compiled model."""
+        chain = KinematicChain(model, robot.name(EFFECTOR_SITE))
+        own = [j for j in chain.joint_names if j.startswith(robot.prefix)]
+        if len(own) != len(chain.joint_names):
+            # The chain runs through another robot (an arm on a mobile base): keep the arm's own joints.
+            root = model.body(model.jnt_bodyid[model.joint(own[0]).id]).parentid[0]
+            chain = KinematicChain(model, robot.name(EFFECTOR_SITE), root_body=model.body(root).name)
+        actuators = [a for a in range(model.nu) if model.actuator(a).name.startswith(robot.prefix)]
+        if robot.config.kind == "virtual":
+            scale = np.array([keys.COMMAND_LINEAR_SCALE] * 3 + [keys.COMMAND_ANGULAR_SCALE] * 3)
+        else:
+            scale = np.array([model.actuator_ctrlrange[a, 1] for a in actuators])
+        return cls(name=name, robot=robot, chain=chain, qpos_indices=chain.qpos_indices.numpy(),
+                   dof_indices=chain.dof_indices.numpy(), actuator_indices=np.array(actuators), action_scale=scale)
+
+    @property
+    def nq(self) -> int:
+        """Size of the limb's joint-position observation."""
+        return len(self.qpos_indices)
+
+    @property
+    def nv(self) -> int:
+        """Size of the limb's joint-velocity observation."""
+        return len(self.dof_indices)
+
+    @property
+    def action_dim(self) -> int:
+        """Size of the limb's action."""
+        return len(self.actuator_indices)
+
+    @property
+    def is_virtual(self) -> bool:
+        """Whether this is the HCL virtual effector, whose action is the effector command itself."""
+        return self.robot.config.kind == "virtual"
+
+    def ctrl(self, action: np.ndarray, qpos: np.ndarray) -> np.ndarray:
+        """Actuator controls for normalised actions.
+
+        Args:
+            action: (batch, action_dim) in [-1, 1].
+            qpos: (batch, nq) the limb's joint positions.
+
+        Returns:
+            (batch, action_dim) controls.
+        """
+        ctrl = action * self.action_scale
+        if self.is_virtual:
+            # The free joint's rotational DoFs turn about the body's own axes: express the
+            # commanded world-frame angular velocity in the body frame.
+            rot = quat_to_matrix(torch.from_numpy(qpos[:, 3:7])).numpy()
+            ctrl[:, 3:] = np.einsum("bji,bj->bi", rot, ctrl[:, 3:])
+        return ctrl

@@ -1,0 +1,126 @@
+"""A batch of MuJoCo simulations of one model, stepped together with ``mujoco.rollout``.
+
+The whole batch lives in one preallocated ``(batch, nstate)`` array of MuJoCo's full physics
+state; ``qpos`` and ``qvel`` are views into it (and ``torch`` views of those), so observations are
+read without copies. Each policy step runs ``substeps`` physics steps for every simulation in C,
+on a thread pool. Each simulation starts every step from a zero solver warm-start, so a
+simulation's trajectory does not depend on which others share its batch.
+"""
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import torch
+from mujoco import rollout
+
+_FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
+
+
+def _state_slice(model: mujoco.MjModel, element: mujoco.mjtState) -> slice:
+    """Where one state element (e.g. qpos) sits inside the full physics state vector."""
+    start = 0
+    for bit in range(int(mujoco.mjtState.mjNSTATE)):
+        flag = 1 << bit
+        if not int(_FULL) & flag:
+            continue
+        size = mujoco.mj_stateSize(model, flag)
+        if flag == int(element):
+            return slice(start, start + size)
+        start += size
+    raise ValueError(f"{element} is not part of the full physics state")
+
+
+class BatchedPhysics:
+    """Named access to a batch of simulations of one compiled model.
+
+    Args:
+        model: the compiled model.
+        batch_size: number of simulations.
+        substeps: physics steps per :meth:`step`.
+        nthread: threads stepping the batch (0 steps on the calling thread).
+    """
+
+    def __init__(self, model: mujoco.MjModel, batch_size: int, substeps: int = 4, nthread: int = 2):
+        self.model, self.batch_size, self.substeps = model, batch_size, substeps
+        self.nthread = max(0, min(nthread, batch_size))
+        self._datas = [mujoco.MjData(model) for _ in range(max(1, self.nthread))]
+        self._rollout = rollout.Rollout(nthread=self.nthread)
+        self.nstate = mujoco.mj_stateSize(model, _FULL)
+        self._qpos_slice = _state_slice(model, mujoco.mjtState.mjSTATE_QPOS)
+        self._qvel_slice = _state_slice(model, mujoco.mjtState.mjSTATE_QVEL)
+        self._act_slice = _state_slice(model, mujoco.mjtState.mjSTATE_ACT)
+        self._time_slice = _state_slice(model, mujoco.mjtState.mjSTATE_TIME)
+        home = mujoco.MjData(model)
+        self._home_state = np.empty(self.nstate)
+        mujoco.mj_getState(model, home, self._home_state, _FULL)
+        self.state = np.tile(self._home_state, (batch_size, 1))
+        self._trajectory = np.empty((batch_size, substeps, self.nstate))
+        self.sensordata = np.zeros((batch_size, substeps, model.nsensordata))
+        self._control = np.zeros((batch_size, substeps, model.nu))
+        self._warmstart = np.zeros((batch_size, model.nv))
+        self._models = [model] * batch_size
+
+    @property
+    def qpos(self) -> np.ndarray:
+        """Joint positions of every simulation, (batch, nq); a writable view."""
+        return self.state[:, self._qpos_slice]
+
+    @property
+    def qvel(self) -> np.ndarray:
+        """Joint velocities of every simulation, (batch, nv); a writable view."""
+        return self.state[:, self._qvel_slice]
+
+    def qpos_torch(self) -> torch.Tensor:
+        """``qpos`` as a torch tensor sharing memory with the state."""
+        return torch.from_numpy(self.qpos)
+
+    def qvel_torch(self) -> torch.Tensor:
+        """``qvel`` as a torch tensor sharing memory with the state."""
+        return torch.from_numpy(self.qvel)
+
+    def reset(self, ids: np.ndarray, qpos: np.ndarray | None = None, qvel: np.ndarray | None = None) -> None:
+        """Puts simulations ``ids`` back to the model's home state, then sets their qpos / qvel.
+
+        Args:
+            ids: indices of the simulations to reset.
+            qpos: their new joint positions, (len(ids), nq); home when None.
+            qvel: their new joint velocities, (len(ids), nv); zero when None.
+        """
+        self.state[ids] = self._home_state
+        if qpos is not None:
+            self.state[ids, self._qpos_slice] = qpos
+        if qvel is not None:
+            self.state[ids, self._qvel_slice] = qvel
+
+    def step(self, ctrl: np.ndarray) -> np.ndarray:
+        """Advances every simulation by ``substeps`` physics steps under constant controls.
+
+        Args:
+            ctrl: actuator controls, (batch, nu).
+
+        Returns:
+            Sensor readings of every substep, (batch, substeps, nsensordata).
+        """
+        self._control[:] = ctrl[:, None, :]
+        self._rollout.rollout(
+            self._models, self._datas, self.state, self._control, nstep=self.substeps,
+            initial_warmstart=self._warmstart, state=self._trajectory, sensordata=self.sensordata,
+            skip_checks=True,
+        )
+        self.state[:] = self._trajectory[:, -1]
+        return self.sensordata
+
+    def diverged(self) -> np.ndarray:
+        """Boolean mask of simulations whose state holds NaN or infinite values."""
+        return ~np.isfinite(self.state).all(axis=1)
+
+    def data_for(self, index: int) -> mujoco.MjData:
+        """A fresh MjData holding simulation ``index``'s state, forward-computed (for rendering)."""
+        data = mujoco.MjData(self.model)
+        mujoco.mj_setState(self.model, data, self.state[index], _FULL)
+        mujoco.mj_forward(self.model, data)
+        return data
+
+    def close(self) -> None:
+        """Stops the thread pool."""
+        self._rollout.close()

@@ -1,0 +1,1 @@
+"""Tasks: arenas, episode starts, task observations, rewards and terminations."""

@@ -1,0 +1,104 @@
+"""The task interface: an arena, episode start, task observation, reward terms and termination.
+
+As in dm_control's suite, the physics (here a :class:`~unn_rl.envs.physics.BatchedPhysics`) holds
+the state and its named queries, and a task holds what makes an episode: how it starts, what the
+task part of the observation is, the reward and when it ends. Everything works on the whole batch
+at once; reward terms are named and weighted by config (MuJoCo Playground's style), and every term
+is reported so it can be logged.
+"""
+from __future__ import annotations
+
+import abc
+from typing import Mapping
+
+import mujoco
+import numpy as np
+import torch
+
+from unn_rl.envs.arena import AttachedRobot
+from unn_rl.envs.limb import Limb
+from unn_rl.envs.physics import BatchedPhysics
+from unn_rl.envs.robot_config import RobotConfig
+
+
+class TaskInterfaceError(ValueError):
+    """A robot that does not fit a task's interface (e.g. a leg on an arm task)."""
+
+
+class Task(abc.ABC):
+    """Base class of every task.
+
+    Args:
+        robots: limb name to robot config, one per limb the task needs (see ``limb_kinds``).
+        reward_weights: weight of each named reward term; the reward is their weighted sum.
+        time_limit: episode length in policy steps.
+    """
+
+    name: str = "task"
+    #: limb name -> robot kinds that fit there.
+    limb_kinds: Mapping[str, tuple[str, ...]] = {}
+    #: size of the task observation s^T.
+    task_obs_dim: int = 0
+
+    def __init__(self, robots: Mapping[str, RobotConfig], reward_weights: Mapping[str, float], time_limit: int):
+        if set(robots) != set(self.limb_kinds):
+            raise TaskInterfaceError(
+                f"task {self.name!r} needs limbs {sorted(self.limb_kinds)}, got {sorted(robots)}"
+            )
+        for limb, config in robots.items():
+            if config.kind not in self.limb_kinds[limb]:
+                raise TaskInterfaceError(
+                    f"task {self.name!r}: robot {config.name!r} is a {config.kind}, but limb {limb!r} takes "
+                    f"{' or '.join(self.limb_kinds[limb])} robots"
+                )
+        unknown = set(reward_weights) - set(self.reward_terms_names())
+        if unknown:
+            raise TaskInterfaceError(
+                f"task {self.name!r}: unknown reward term(s) {sorted(unknown)}; terms are {self.reward_terms_names()}"
+            )
+        self.robots = dict(robots)
+        self.reward_weights = {k: float(reward_weights.get(k, 0.0)) for k in self.reward_terms_names()}
+        self.time_limit = int(time_limit)
+        self.limbs: list[Limb] = []
+
+    @classmethod
+    @abc.abstractmethod
+    def reward_terms_names(cls) -> tuple[str, ...]:
+        """Names of the reward terms, in order."""
+
+    @classmethod
+    def metric_names(cls) -> tuple[str, ...]:
+        """Names of the per-step evaluation metrics (summed over an episode)."""
+        return ()
+
+    @abc.abstractmethod
+    def build_arena(self) -> tuple[mujoco.MjSpec, dict[str, AttachedRobot]]:
+        """The arena with the task's objects and every limb's robot attached."""
+
+    def bind(self, model: mujoco.MjModel, limbs: list[Limb], batch_size: int) -> None:
+        """Called once the arena is compiled: look up names, allocate per-batch buffers."""
+        self.model, self.limbs, self.batch_size = model, limbs, batch_size
+
+    @abc.abstractmethod
+    def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
+        """Starts new episodes in simulations ``ids``, drawing from their own generators ``rngs``."""
+
+    @abc.abstractmethod
+    def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
+        """The task observation s^T of every simulation, (batch, task_obs_dim)."""
+
+    @abc.abstractmethod
+    def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
+        """Every reward term of every simulation after a step, each (batch,)."""
+
+    def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
+        """Per-step evaluation metrics, each (batch,)."""
+        return {}
+
+    def terminated(self, physics: BatchedPhysics) -> np.ndarray:
+        """Which simulations reached a terminal state, (batch,) bool."""
+        return np.zeros(physics.batch_size, dtype=bool)
+
+    def reward(self, terms: dict[str, torch.Tensor]) -> torch.Tensor:
+        """The weighted sum of the reward terms."""
+        return sum(self.reward_weights[name] * value for name, value in terms.items())

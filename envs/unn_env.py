@@ -1,0 +1,132 @@
+"""The TorchRL env of every task: a batch of simulations stepped, observed and rewarded together.
+
+Observation keys follow :mod:`unn_rl.keys`: each limb's ``joint_pos`` / ``joint_vel`` and the
+task's ``task_obs``; each limb's ``action`` is an action key. Reward terms and metrics of the step
+are reported under ``("info", name)``. Finished simulations are reset alone (TorchRL's partial
+``_reset``), each from its own random generator seeded by (seed, index), so simulation ``i``
+follows the same trajectory whatever the batch size. A simulation whose state diverges (NaN or
+infinite values) is reset and its episode marked truncated; ``("info", "diverged")`` counts it.
+"""
+from __future__ import annotations
+
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from unn_rl import keys
+from unn_rl.envs.limb import Limb
+from unn_rl.envs.physics import BatchedPhysics
+from unn_rl.envs.tasks.base import Task
+
+INFO = "info"
+DIVERGED = "diverged"
+
+
+class UNNEnv(EnvBase):
+    """A batched MuJoCo env for one task.
+
+    Args:
+        task: the task (with its robots).
+        batch_size: number of simulations.
+        substeps: physics steps per policy step (control period = substeps * timestep).
+        nthread: threads stepping the physics.
+        seed: base seed; simulation ``i`` draws from ``numpy.random.default_rng([seed, i])``.
+    """
+
+    def __init__(self, task: Task, batch_size: int = 16, substeps: int = 4, nthread: int = 2, seed: int = 0):
+        super().__init__(batch_size=torch.Size([batch_size]), device="cpu")
+        self.task = task
+        arena, robots = task.build_arena()
+        self.model = arena.compile()
+        self.limbs = [Limb.from_model(name, robot, self.model) for name, robot in robots.items()]
+        self.physics = BatchedPhysics(self.model, batch_size, substeps=substeps, nthread=nthread)
+        task.bind(self.model, self.limbs, batch_size)
+        self.control_rate = 1.0 / (substeps * self.model.opt.timestep)
+        self._step_count = np.zeros(batch_size, dtype=np.int64)
+        self._ctrl = np.zeros((batch_size, self.model.nu))
+        self._make_specs()
+        self._set_seed(seed)
+
+    def _make_specs(self) -> None:
+        n = self.batch_size
+        observation = {}
+        action = {}
+        for limb in self.limbs:
+            observation[limb.name] = Composite(
+                {keys.JOINT_POS: Unbounded((*n, limb.nq)), keys.JOINT_VEL: Unbounded((*n, limb.nv))}, shape=n
+            )
+            action[limb.name] = Composite({keys.ACTION: Bounded(-1.0, 1.0, (*n, limb.action_dim))}, shape=n)
+        observation[keys.TASK_OBS] = Unbounded((*n, self.task.task_obs_dim))
+        info_names = [*self.task.reward_terms_names(), *self.task.metric_names(), DIVERGED]
+        observation[INFO] = Composite({name: Unbounded((*n, 1)) for name in info_names}, shape=n)
+        self.observation_spec = Composite(observation, shape=n)
+        self.action_spec = Composite(action, shape=n)
+        self.reward_spec = Unbounded((*n, 1))
+        flag = Categorical(2, (*n, 1), dtype=torch.bool)
+        self.done_spec = Composite({keys.DONE: flag, keys.TERMINATED: flag.clone(), keys.TRUNCATED: flag.clone()}, shape=n)
+
+    def _set_seed(self, seed: int | None) -> None:
+        self._seed = 0 if seed is None else int(seed)
+        self._rngs = [np.random.default_rng([self._seed, i]) for i in range(self.batch_size[0])]
+
+    def _observe(self) -> dict:
+        qpos, qvel = self.physics.qpos, self.physics.qvel
+        out = {
+            limb.name: {
+                keys.JOINT_POS: torch.tensor(qpos[:, limb.qpos_indices], dtype=torch.float32),
+                keys.JOINT_VEL: torch.tensor(qvel[:, limb.dof_indices], dtype=torch.float32),
+            }
+            for limb in self.limbs
+        }
+        out[keys.TASK_OBS] = self.task.task_observation(self.physics).to(torch.float32)
+        return out
+
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        if tensordict is not None and "_reset" in tensordict.keys():
+            ids = np.flatnonzero(tensordict["_reset"].reshape(-1).numpy())
+        else:
+            ids = np.arange(self.batch_size[0])
+        self._start_episodes(ids)
+        out = self._observe()
+        zeros = torch.zeros((*self.batch_size, 1))
+        out[INFO] = {name: zeros.clone() for name in self.observation_spec[INFO].keys()}
+        return TensorDict(out, batch_size=self.batch_size)
+
+    def _start_episodes(self, ids: np.ndarray) -> None:
+        if len(ids):
+            self.physics.reset(ids)
+            self.task.initialize_episodes(self.physics, ids, [self._rngs[i] for i in ids])
+            self._step_count[ids] = 0
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        qpos = self.physics.qpos
+        for limb in self.limbs:
+            action = tensordict.get(keys.action(limb.name)).detach().cpu().numpy().astype(np.float64)
+            self._ctrl[:, limb.actuator_indices] = limb.ctrl(np.clip(action, -1.0, 1.0), qpos[:, limb.qpos_indices])
+        sensordata = self.physics.step(self._ctrl)
+        self._step_count += 1
+        diverged = self.physics.diverged()
+        if diverged.any():
+            # Keep the batch going: observe a fresh start where a simulation blew up.
+            self._start_episodes(np.flatnonzero(diverged))
+        terms = self.task.reward_terms(self.physics, sensordata)
+        metrics = self.task.metrics(self.physics, sensordata)
+        reward = self.task.reward(terms)
+        terminated = self.task.terminated(self.physics) & ~diverged
+        truncated = (self._step_count >= self.task.time_limit) | diverged
+        reward = torch.where(torch.from_numpy(diverged), torch.zeros_like(reward), reward)
+        out = self._observe()
+        out[INFO] = {name: value.reshape(-1, 1).to(torch.float32) for name, value in {**terms, **metrics}.items()}
+        out[INFO][DIVERGED] = torch.from_numpy(diverged).reshape(-1, 1).to(torch.float32)
+        out["reward"] = reward.reshape(-1, 1).to(torch.float32)
+        out[keys.TERMINATED] = torch.from_numpy(terminated).reshape(-1, 1)
+        out[keys.TRUNCATED] = torch.from_numpy(truncated).reshape(-1, 1)
+        out[keys.DONE] = out[keys.TERMINATED] | out[keys.TRUNCATED]
+        return TensorDict(out, batch_size=self.batch_size)
+
+    def close(self, *, raise_if_closed: bool = True) -> None:
+        """Stops the physics thread pool."""
+        self.physics.close()
+        super().close(raise_if_closed=raise_if_closed)

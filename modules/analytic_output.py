@@ -1,0 +1,210 @@
+"""Analytic robot output module: damped least squares (DLS) on the FK Jacobian, nothing trained.
+
+It maps the 6-D effector command (a normalised world-frame twist, see :mod:`unn_rl.keys`) to the
+normalised joint action. With ``J`` the chain's 6 x nv Jacobian and ``W = diag(1, 1, 1, w, w, w)``
+the row weights, the joint velocity is
+
+    qdot = (WJ)^T ((WJ)(WJ)^T + l^2 I)^-1 W twist = ((WJ)^T (WJ) + l^2 I)^-1 (WJ)^T W twist,
+
+the two forms being equal (push-through identity); the module solves the smaller system
+(nv x nv when nv <= 6, else 6 x 6) with ``torch.linalg.solve``, never an inverse.
+
+Weighting: a limb with fewer than 6 DoF cannot realise every twist, and DLS then returns the
+least-squares best, in the metric ``W`` sets. The default ``w = COMMAND_LINEAR_SCALE /
+COMMAND_ANGULAR_SCALE`` (0.25) makes that metric the command's own normalised units, where a
+full-scale linear and a full-scale angular command count alike; in SI units (w = 1) an error of
+1 rad/s would weigh like 1 m/s, and the linear part, the one tasks mostly need, would be traded
+away for rotation.
+
+Damping: away from singularities the damping l is 0 and qdot is exact (nv = 6), the weighted
+least-squares best (nv < 6) or the least-norm solution (nv > 6). It grows, up to ``damping``, only
+as the smallest singular value sigma of ``WJ`` falls below ``singular_threshold``, as
+``l^2 = damping^2 (1 - (sigma / threshold)^2)`` (Maciejewski and Klein, 1988): a constant l would
+shrink every weak but well-conditioned direction too, by sigma^2 / (sigma^2 + l^2): 20 % at
+sigma = 0.1 m/rad and l = 0.05.
+
+Limits: joints within ``limit_margin`` of a joint limit and moving towards it are taken out of the
+solve (the other joints make up for them where they can) and held still; then, if any joint would
+exceed its ``max_velocity``, the whole vector is scaled down by one factor (the twist keeps its
+direction) and divided by ``max_velocity`` (the env multiplies the action back).
+"""
+from __future__ import annotations
+
+import torch
+from tensordict.nn import TensorDictModule
+
+from unn_rl import keys
+from unn_rl.envs.robot_config import RobotConfig
+from unn_rl.modules.kinematics import KinematicChain
+
+_DOFS = {"free": 6}  # DoF per joint type; hinge and slide have one
+_QPOS = {"free": 7}
+
+
+class AnalyticOutputModule(torch.nn.Module):
+    """DLS output module of one limb (see the module docstring).
+
+    Args:
+        chain: forward kinematics of the limb, root to effector; its joints must be the config's,
+            in order (their compiled names end with the config's joint names).
+        config: the limb's robot config, for each joint's ``max_velocity`` and ``range``.
+        damping: the largest damping lambda, reached at a singularity (m/rad on linear rows).
+        singular_threshold: smallest singular value of the weighted Jacobian below which damping
+            starts (m/rad); 0 gives the constant damping ``damping``. The default damps about
+            the worst quarter of uniformly drawn poses of the shipped 5- and 6-DoF arms.
+        angular_weight: weight ``w`` of the angular rows; the default measures twist errors in
+            normalised command units (see the module docstring).
+        limit_margin: distance to a joint limit (rad or m) inside which a joint is not driven
+            further towards that limit.
+    """
+
+    def __init__(
+        self,
+        chain: KinematicChain,
+        config: RobotConfig,
+        damping: float = 0.05,
+        singular_threshold: float = 0.03,
+        angular_weight: float = keys.COMMAND_LINEAR_SCALE / keys.COMMAND_ANGULAR_SCALE,
+        limit_margin: float = 0.05,
+    ):
+        super().__init__()
+        if damping <= 0 or singular_threshold < 0 or angular_weight <= 0 or limit_margin < 0:
+            raise ValueError(
+                f"need damping > 0, singular_threshold >= 0, angular_weight > 0, limit_margin >= 0; got "
+                f"{damping}, {singular_threshold}, {angular_weight}, {limit_margin}"
+            )
+        joints = config.joints
+        names = [n.rsplit("/", 1)[-1] for n in chain.joint_names]
+        if names != [j.name for j in joints]:
+            raise ValueError(
+                f"chain joints {chain.joint_names} are not the joints of robot {config.name!r} "
+                f"({[j.name for j in joints]}) in order"
+            )
+        self.chain = chain
+        self.damping, self.singular_threshold = float(damping), float(singular_threshold)
+        self.angular_weight, self.limit_margin = float(angular_weight), float(limit_margin)
+        dtype = chain.body_pos.dtype
+        max_velocity, lower, upper, qpos_index = [], [], [], []
+        q_offset = 0
+        for joint in joints:
+            ndof = _DOFS.get(joint.type, 1)
+            lo, hi = joint.range if joint.range is not None else (-torch.inf, torch.inf)
+            max_velocity += [joint.max_velocity] * ndof
+            lower += [lo] * ndof
+            upper += [hi] * ndof
+            # A free joint has no limit, so its DoF read any coordinate: the bounds are infinite.
+            qpos_index += [q_offset] * ndof
+            q_offset += _QPOS.get(joint.type, 1)
+        if len(max_velocity) != chain.nv or q_offset != chain.nq:
+            raise ValueError(f"robot {config.name!r} has {len(max_velocity)} DoF, the chain {chain.nv}")
+        self.register_buffer("max_velocity", torch.tensor(max_velocity, dtype=dtype), persistent=False)
+        self.register_buffer("lower", torch.tensor(lower, dtype=dtype), persistent=False)
+        self.register_buffer("upper", torch.tensor(upper, dtype=dtype), persistent=False)
+        self.register_buffer("qpos_index", torch.tensor(qpos_index), persistent=False)
+        self.register_buffer(
+            "row_weight", torch.tensor([1.0] * 3 + [self.angular_weight] * 3, dtype=dtype), persistent=False
+        )
+        self.register_buffer(
+            "command_scale",
+            torch.tensor([keys.COMMAND_LINEAR_SCALE] * 3 + [keys.COMMAND_ANGULAR_SCALE] * 3, dtype=dtype),
+            persistent=False,
+        )
+
+    @property
+    def nv(self) -> int:
+        """Number of joint velocities (the action size)."""
+        return self.chain.nv
+
+    def twist(self, command: torch.Tensor) -> torch.Tensor:
+        """Desired world-frame twist [linear (m/s), angular (rad/s)] of a command (..., 6)."""
+        return command.to(self.command_scale.dtype) * self.command_scale
+
+    def _solve(self, wjac: torch.Tensor, wtwist: torch.Tensor, free: torch.Tensor) -> torch.Tensor:
+        # Joints not free are zero columns: they are out of the solve and get qdot = 0.
+        jac = wjac * free[..., None, :].to(wjac.dtype)
+        eye_v = torch.eye(self.nv, dtype=jac.dtype, device=jac.device)
+        if self.nv <= 6:
+            # A held joint's row of J^T J is zero; a 1 on its diagonal keeps the system regular
+            # without touching the other joints (its right-hand side is zero, so its qdot is 0).
+            gram = jac.transpose(-1, -2) @ jac + torch.diag_embed((~free).to(jac.dtype))
+        else:
+            gram = jac @ jac.transpose(-1, -2)
+        # sigma_min^2 from the Gram matrix; held joints count as sigma = 1, which the threshold
+        # (well below 1) ignores. Clamped: eigvalsh may return -1e-17 at a singularity.
+        sigma_min = torch.linalg.eigvalsh(gram)[..., 0].clamp_min(0.0).sqrt()
+        if self.singular_threshold > 0:
+            ratio = (sigma_min / self.singular_threshold).clamp(max=1.0)
+            damping_sq = self.damping**2 * (1.0 - ratio**2)
+        else:
+            damping_sq = torch.full_like(sigma_min, self.damping**2)
+        # Never exactly 0 at sigma_min = threshold: keeps the solve regular in rounding too.
+        damping_sq = damping_sq.clamp_min(torch.finfo(jac.dtype).eps)[..., None, None]
+        if self.nv <= 6:
+            rhs = torch.einsum("...ji,...j->...i", jac, wtwist)
+            return torch.linalg.solve(gram + damping_sq * eye_v, rhs)
+        eye_6 = torch.eye(6, dtype=jac.dtype, device=jac.device)
+        y = torch.linalg.solve(gram + damping_sq * eye_6, wtwist)
+        return torch.einsum("...ji,...j->...i", jac, y)
+
+    def joint_velocity(self, command: torch.Tensor, joint_pos: torch.Tensor) -> torch.Tensor:
+        """Joint velocity (..., nv) in rad/s or m/s, within the velocity and joint limits."""
+        _, _, jac = self.chain.pose_and_jacobian(joint_pos)
+        wjac = jac * self.row_weight[:, None]
+        wtwist = self.twist(command) * self.row_weight
+        q = joint_pos.to(jac.dtype)[..., self.qpos_index]
+        at_upper = q >= self.upper - self.limit_margin
+        at_lower = q <= self.lower + self.limit_margin
+        free = torch.ones(q.shape, dtype=torch.bool, device=q.device)
+        qdot = self._solve(wjac, wtwist, free)
+        blocked = (at_upper & (qdot > 0)) | (at_lower & (qdot < 0))
+        if blocked.any():
+            qdot = torch.where(blocked.any(-1, keepdim=True), self._solve(wjac, wtwist, ~blocked), qdot)
+            # The re-solve may turn another joint near its limit towards it: hold that one too.
+            qdot = torch.where((at_upper & (qdot > 0)) | (at_lower & (qdot < 0)), 0.0, qdot)
+        # One factor for all joints, so the realised twist keeps the command's direction.
+        excess = (qdot.abs() / self.max_velocity).amax(-1, keepdim=True).clamp_min(1.0)
+        return qdot / excess
+
+    def forward(self, command: torch.Tensor, joint_pos: torch.Tensor, joint_vel: torch.Tensor) -> torch.Tensor:
+        """Normalised joint action of a command.
+
+        Args:
+            command: normalised effector twist (..., 6), see :mod:`unn_rl.keys`.
+            joint_pos: chain joint positions (..., nq).
+            joint_vel: chain joint velocities (..., nv); DLS does not need them, they are taken
+                for the output module's contract.
+
+        Returns:
+            Joint velocities divided by each joint's ``max_velocity``, (..., nv), in [-1, 1],
+            in the command's dtype.
+        """
+        del joint_vel
+        action = self.joint_velocity(command, joint_pos) / self.max_velocity
+        # Exact already up to rounding of the division; the clamp makes [-1, 1] a guarantee.
+        return action.clamp(-1.0, 1.0).to(command.dtype)
+
+
+def make_analytic_output_module(
+    chain: KinematicChain,
+    config: RobotConfig,
+    limb: str,
+    damping: float = 0.05,
+    **kwargs,
+) -> TensorDictModule:
+    """The DLS output module of a limb, reading its command and joint state, writing its action.
+
+    Args:
+        chain: forward kinematics of the limb (see :class:`AnalyticOutputModule`).
+        config: the limb's robot config.
+        limb: the limb's name in the key contract.
+        damping: largest DLS damping.
+        **kwargs: other :class:`AnalyticOutputModule` arguments.
+
+    Returns:
+        A module with in_keys ``[command, joint_pos, joint_vel]`` and out_keys ``[action]`` of ``limb``.
+    """
+    return TensorDictModule(
+        AnalyticOutputModule(chain, config, damping=damping, **kwargs),
+        in_keys=[keys.command(limb), keys.joint_pos(limb), keys.joint_vel(limb)],
+        out_keys=[keys.action(limb)],
+    )

@@ -1,0 +1,69 @@
+"""Robot output modules m_o^r: effector command (+ the limb's joint state) to joint action.
+
+The learned output module is a :class:`~unn_rl.modules.networks.GaussianMLP` (two hidden layers of
+128 and 64, tanh, paper section 4) over (command, joint_pos, joint_vel). The HCL virtual robot's
+output module is the identity: its action is the command. The analytic one (damped least
+squares) is in :mod:`unn_rl.modules.analytic_output`.
+"""
+from __future__ import annotations
+
+import torch
+from tensordict.nn import TensorDictModule
+
+from unn_rl import keys
+from unn_rl.contract import StageContract
+from unn_rl.modules.networks import DeterministicHead, GaussianMLP
+
+OUTPUT_HIDDEN = (128, 64)
+
+
+def output_in_keys(limb: str) -> list:
+    """The inputs of a limb's output module, in order."""
+    return [keys.command(limb), keys.joint_pos(limb), keys.joint_vel(limb)]
+
+
+def output_contract(limb: str, owner: str, nq: int, nv: int, action_dim: int, control_rate: float) -> StageContract:
+    """The contract of a limb's output module."""
+    return StageContract(
+        stage=keys.OUTPUT_STAGE, owner=owner,
+        in_keys=((keys.command(limb), (keys.COMMAND_DIM,)), (keys.joint_pos(limb), (nq,)), (keys.joint_vel(limb), (nv,))),
+        out_keys=((keys.action(limb), (action_dim,)),),
+        control_rate=control_rate,
+    )
+
+
+def make_output_network(nq: int, nv: int, action_dim: int) -> GaussianMLP:
+    """A fresh learned output network for a limb with the given joint-state and action sizes."""
+    return GaussianMLP((keys.COMMAND_DIM, nq, nv), action_dim, hidden=OUTPUT_HIDDEN)
+
+
+def make_frozen_output_module(limb: str, network: GaussianMLP) -> TensorDictModule:
+    """A learned output network run deterministically for one limb."""
+    return TensorDictModule(DeterministicHead(network), in_keys=output_in_keys(limb), out_keys=[keys.action(limb)])
+
+
+def make_identity_output_module(limb: str) -> TensorDictModule:
+    """The HCL output module: the virtual effector's action is the command itself."""
+    return TensorDictModule(torch.nn.Identity(), in_keys=[keys.command(limb)], out_keys=[keys.action(limb)])
+
+
+class ConcatenatedHeads(torch.nn.Module):
+    """Several limbs' output networks sampled as one stage: locs and scales concatenated.
+
+    Args:
+        networks: one network per limb, each taking three inputs (command, joint_pos, joint_vel).
+    """
+
+    def __init__(self, networks: list[GaussianMLP]):
+        super().__init__()
+        self.networks = torch.nn.ModuleList(networks)
+
+    def _split(self, inputs):
+        return [inputs[3 * i : 3 * i + 3] for i in range(len(self.networks))]
+
+    def loc(self, *inputs: torch.Tensor) -> torch.Tensor:
+        return torch.cat([net.loc(*args) for net, args in zip(self.networks, self._split(inputs))], dim=-1)
+
+    def forward(self, *inputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        pairs = [net(*args) for net, args in zip(self.networks, self._split(inputs))]
+        return torch.cat([p[0] for p in pairs], dim=-1), torch.cat([p[1] for p in pairs], dim=-1)

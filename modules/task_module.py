@@ -1,0 +1,38 @@
+"""The task module m_u^T (the UNN): all limbs' effector states and the task observation to one
+6-D effector command per limb (paper Fig. 1 and, for several limbs, Fig. 5).
+
+A :class:`~unn_rl.modules.networks.GaussianMLP` with two hidden layers of 128 and 64, tanh (paper
+section 4). It knows nothing of joints: its contract holds only effector states, the task
+observation and commands, which is what lets it move between robots.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+from unn_rl import keys
+from unn_rl.contract import StageContract
+from unn_rl.modules.networks import GaussianMLP
+
+TASK_HIDDEN = (128, 64)
+
+
+def task_in_keys(limbs: Sequence[str]) -> list:
+    """The task module's inputs, in order: each limb's effector state, then the task observation."""
+    return [keys.effector_state(limb) for limb in limbs] + [keys.TASK_OBS]
+
+
+def task_contract(limbs: Sequence[str], owner: str, task_obs_dim: int, control_rate: float) -> StageContract:
+    """The contract of a task module for the given limbs."""
+    return StageContract(
+        stage=keys.TASK_STAGE, owner=owner,
+        in_keys=tuple((key, (keys.EFFECTOR_STATE_DIM,)) for key in task_in_keys(limbs)[:-1])
+        + ((keys.TASK_OBS, (task_obs_dim,)),),
+        out_keys=tuple((keys.command(limb), (keys.COMMAND_DIM,)) for limb in limbs),
+        control_rate=control_rate,
+    )
+
+
+def make_task_network(n_limbs: int, task_obs_dim: int) -> GaussianMLP:
+    """A fresh task network for ``n_limbs`` effectors and a task observation of ``task_obs_dim``."""
+    return GaussianMLP((keys.EFFECTOR_STATE_DIM,) * n_limbs + (task_obs_dim,), keys.COMMAND_DIM * n_limbs,
+                       hidden=TASK_HIDDEN)

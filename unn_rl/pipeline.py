@@ -1,0 +1,142 @@
+"""Pipeline assembly: per-limb input modules, one task module, per-limb output modules, composed
+into one TensorDictSequential (paper Eq. 4; Fig. 5 for several limbs).
+
+Exactly one stage is trained (sampled) at a time, chosen by the training mode: ``"task"`` (UNN and
+HCL training), ``"output"`` (the Reacher primitive, fine-tuning, module recovery) or ``None``
+(evaluation: everything deterministic). PPO's action and log-prob keys are
+:func:`ppo_keys` of that stage. Only the env's action keys (and the trained stage's sample and
+log-prob) leave the pipeline unless ``keep_intermediate`` is set.
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+from tensordict.nn import ProbabilisticTensorDictSequential, TensorDictModule, TensorDictSequential
+from tensordict.utils import NestedKey
+
+from unn_rl import keys
+from unn_rl.envs.limb import Limb
+from unn_rl.modules.input_module import make_input_module
+from unn_rl.modules.networks import GaussianMLP
+from unn_rl.modules.output_module import (
+    ConcatenatedHeads,
+    make_frozen_output_module,
+    make_identity_output_module,
+    make_output_network,
+    output_in_keys,
+)
+from unn_rl.modules.task_module import task_in_keys
+from unn_rl.modules.vanilla import vanilla_in_keys
+from unn_rl.routing import network_stage
+
+TRAINED_STAGES = (None, keys.TASK_STAGE, keys.OUTPUT_STAGE)
+
+
+@dataclasses.dataclass
+class LimbModules:
+    """One limb's robot modules.
+
+    Attributes:
+        limb: the limb's name.
+        input: its input module (FK).
+        output: a learned output network (trainable) or a fixed module (analytic, identity).
+    """
+
+    limb: str
+    input: TensorDictModule
+    output: GaussianMLP | TensorDictModule
+
+
+def ppo_keys(stage: str) -> tuple[NestedKey, NestedKey]:
+    """PPO's (action, log-prob) keys when ``stage`` is the trained one."""
+    return keys.sample(stage), keys.sample_log_prob(stage)
+
+
+def make_limb_modules(limb: Limb, output: GaussianMLP | TensorDictModule | None = None) -> LimbModules:
+    """A limb's robot modules: FK input and the given output (a fresh learned network when None;
+    the identity for the HCL virtual robot)."""
+    if output is None:
+        output = (make_identity_output_module(limb.name) if limb.is_virtual
+                  else make_output_network(limb.nq, limb.nv, limb.action_dim))
+    return LimbModules(limb=limb.name, input=make_input_module(limb.name, limb.chain), output=output)
+
+
+def make_unn_pipeline(
+    limbs: Sequence[LimbModules],
+    task: GaussianMLP | TensorDictModule,
+    trained: str | None,
+    keep_intermediate: bool = False,
+) -> TensorDictSequential:
+    """Composes the three stages.
+
+    Args:
+        limbs: each limb's robot modules, in the order the task module expects them.
+        task: the task network (trainable) or a fixed task module (the Reacher's transparent one).
+        trained: which stage is sampled: ``"task"``, ``"output"`` or None. The networks of the
+            other stages are frozen (``requires_grad`` off).
+        keep_intermediate: keep effector states, commands and stage outputs in the result.
+
+    Returns:
+        A ProbabilisticTensorDictSequential when a stage is trained (PPO's actor), else a
+        TensorDictSequential.
+    """
+    if trained not in TRAINED_STAGES:
+        raise ValueError(f"trained stage must be one of {TRAINED_STAGES}, got {trained!r}")
+    names = [m.limb for m in limbs]
+    modules: list = [m.input for m in limbs]
+
+    if isinstance(task, GaussianMLP):
+        task.requires_grad_(trained == keys.TASK_STAGE)
+        modules += network_stage(task, keys.TASK_STAGE, task_in_keys(names), [keys.command(n) for n in names],
+                                 [keys.COMMAND_DIM] * len(names), trained=trained == keys.TASK_STAGE)
+    elif trained == keys.TASK_STAGE:
+        raise ValueError("the task stage is trained, but the task module given is a fixed module, not a network")
+    else:
+        modules.append(task)
+
+    if trained == keys.OUTPUT_STAGE:
+        fixed = [m.limb for m in limbs if not isinstance(m.output, GaussianMLP)]
+        if fixed:
+            raise ValueError(f"the output stage is trained, but limb(s) {fixed} have fixed output modules")
+        networks = [m.output for m in limbs]
+        for net in networks:
+            net.requires_grad_(True)
+        modules += network_stage(ConcatenatedHeads(networks), keys.OUTPUT_STAGE,
+                                 [k for n in names for k in output_in_keys(n)], [keys.action(n) for n in names],
+                                 [net.out_dim for net in networks], trained=True)
+    else:
+        for m in limbs:
+            if isinstance(m.output, GaussianMLP):
+                m.output.requires_grad_(False)
+                modules.append(make_frozen_output_module(m.limb, m.output))
+            else:
+                modules.append(m.output)
+
+    return _compose(modules, [keys.action(n) for n in names], trained, keep_intermediate)
+
+
+def make_vanilla_pipeline(
+    limbs: Sequence[Limb], network: GaussianMLP, trained: bool, keep_intermediate: bool = False
+) -> TensorDictSequential:
+    """The vanilla PPO baseline as a pipeline: one network from the full observation to every action.
+
+    Args:
+        limbs: the env's limbs, in order.
+        network: the baseline network (:func:`unn_rl.modules.vanilla.make_vanilla_network`).
+        trained: sample its output (training) or run it deterministically (evaluation).
+        keep_intermediate: keep the network's own output keys in the result.
+    """
+    names = [limb.name for limb in limbs]
+    network.requires_grad_(trained)
+    modules = network_stage(network, keys.VANILLA_STAGE, vanilla_in_keys(names), [keys.action(n) for n in names],
+                            [limb.action_dim for limb in limbs], trained=trained)
+    return _compose(modules, [keys.action(n) for n in names], keys.VANILLA_STAGE if trained else None,
+                    keep_intermediate)
+
+
+def _compose(modules: list, action_keys: list, trained: str | None, keep_intermediate: bool) -> TensorDictSequential:
+    selected = None if keep_intermediate else action_keys + (list(ppo_keys(trained)) if trained else [])
+    if trained:
+        return ProbabilisticTensorDictSequential(*modules, selected_out_keys=selected)
+    return TensorDictSequential(*modules, selected_out_keys=selected)

@@ -1,0 +1,72 @@
+"""Wiring a network into a stage: frozen (deterministic) or trained (sampled), and the router
+that splits the stage's flat output into per-limb keys.
+
+A frozen stage writes ``tanh(loc)`` under ``(stage, "flat")``. The trained stage writes its
+TanhNormal parameters under ``(stage, "loc")`` / ``(stage, "scale")``, samples ``(stage,
+"sample")`` with its log-probability ``(stage, "sample_log_prob")`` (summed over dimensions, as
+PPO needs), and the router copies slices of the flat vector to the per-limb keys.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import torch
+from tensordict.nn import ProbabilisticTensorDictModule, TensorDictModule
+from tensordict.utils import NestedKey
+from torchrl.modules import TanhNormal
+
+from unn_rl import keys
+from unn_rl.modules.networks import DeterministicHead
+
+
+class Split(torch.nn.Module):
+    """Splits the last dimension into consecutive pieces of the given sizes."""
+
+    def __init__(self, sizes: Sequence[int]):
+        super().__init__()
+        self.sizes = list(sizes)
+
+    def forward(self, flat: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        return tuple(torch.split(flat, self.sizes, dim=-1))
+
+
+def network_stage(
+    network: torch.nn.Module,
+    stage: str,
+    in_keys: Sequence[NestedKey],
+    out_keys: Sequence[NestedKey],
+    out_sizes: Sequence[int],
+    trained: bool,
+) -> list[TensorDictModule | ProbabilisticTensorDictModule]:
+    """The modules of one network stage.
+
+    Args:
+        network: a :class:`~unn_rl.modules.networks.GaussianMLP` (or anything returning loc, scale
+            and exposing ``loc``).
+        stage: the stage's name (first element of its own keys).
+        in_keys: the network's inputs, in order.
+        out_keys: the per-limb keys the flat output is split into.
+        out_sizes: the size of each of those.
+        trained: sample from a TanhNormal (the trained stage) or output tanh(loc) (frozen).
+
+    Returns:
+        The stage's modules, in order.
+    """
+    flat = keys.sample(stage) if trained else keys.stage_key(stage, keys.FLAT)
+    if trained:
+        head = [
+            TensorDictModule(network, in_keys=list(in_keys),
+                             out_keys=[keys.stage_key(stage, keys.LOC), keys.stage_key(stage, keys.SCALE)]),
+            ProbabilisticTensorDictModule(
+                in_keys={"loc": keys.stage_key(stage, keys.LOC), "scale": keys.stage_key(stage, keys.SCALE)},
+                out_keys=[flat],
+                distribution_class=TanhNormal,
+                distribution_kwargs={"low": -1.0, "high": 1.0},
+                return_log_prob=True,
+                log_prob_key=keys.sample_log_prob(stage),
+            ),
+        ]
+    else:
+        head = [TensorDictModule(DeterministicHead(network), in_keys=list(in_keys), out_keys=[flat])]
+    router = TensorDictModule(Split(out_sizes), in_keys=[flat], out_keys=list(out_keys))
+    return [*head, router]
