@@ -67,6 +67,11 @@ class UNNEnv(EnvBase):
         flag = Categorical(2, (*n, 1), dtype=torch.bool)
         self.done_spec = Composite({keys.DONE: flag, keys.TERMINATED: flag.clone(), keys.TRUNCATED: flag.clone()}, shape=n)
 
+    @property
+    def policy_observation_keys(self) -> list:
+        """The observation keys a policy reads: every observation but the ``info`` reports."""
+        return [k for k in self.observation_spec.keys(True, True) if not (isinstance(k, tuple) and k[0] == INFO)]
+
     def _set_seed(self, seed: int | None) -> None:
         self._seed = 0 if seed is None else int(seed)
         self._rngs = [np.random.default_rng([self._seed, i]) for i in range(self.batch_size[0])]

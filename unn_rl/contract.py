@@ -74,6 +74,8 @@ class StageContract:
         """
         if self.stage != expected.stage:
             raise ContractError(f"{what}: is a {self.stage!r} stage, the pipeline needs a {expected.stage!r} stage here")
+        if self.owner != expected.owner:
+            raise ContractError(f"{what}: belongs to {self.owner!r}, the pipeline needs one of {expected.owner!r} here")
         for side in ("in_keys", "out_keys"):
             mine, theirs = dict(getattr(self, side)), dict(getattr(expected, side))
             for key in list(theirs) + [k for k in mine if k not in theirs]:
