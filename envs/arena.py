@@ -6,7 +6,7 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE, build_robot_spec
+from unn_rl.envs.robot_builder import FLOOR_CONTYPE, ROBOT_CONTYPE, WORLD_CONTYPE, build_robot_spec
 from unn_rl.envs.robot_config import RobotConfig
 
 
@@ -22,13 +22,17 @@ class AttachedRobot:
         return f"{self.prefix}{element}"
 
 
-def make_arena_spec(timestep: float = 0.005, floor: bool = True, name: str = "arena") -> mujoco.MjSpec:
+def make_arena_spec(
+    timestep: float = 0.005, floor: bool = True, name: str = "arena", robots_touch_floor: bool = False
+) -> mujoco.MjSpec:
     """An empty arena: implicit-fast integration (velocity servos stay stable), a floor and a light.
 
     Args:
         timestep: physics step in seconds.
         floor: whether to add a ground plane at z = 0.
         name: the model name.
+        robots_touch_floor: whether robots collide with the floor (legs must; arms on a pedestal
+            should not, or a pose folding an arm through the floor would be fought by contacts).
 
     Returns:
         The arena spec.
@@ -41,7 +45,8 @@ def make_arena_spec(timestep: float = 0.005, floor: bool = True, name: str = "ar
     spec.worldbody.add_light(name="top", pos=[0, 0, 4], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
     if floor:
         spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[5, 5, 0.1],
-                                rgba=[0.55, 0.6, 0.65, 1], contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY)
+                                rgba=[0.55, 0.6, 0.65, 1], contype=FLOOR_CONTYPE,
+                                conaffinity=WORLD_CONTYPE | (ROBOT_CONTYPE if robots_touch_floor else 0))
     return spec
 
 

@@ -59,6 +59,7 @@ class BatchedPhysics:
         self._control = np.zeros((batch_size, substeps, model.nu))
         self._warmstart = np.zeros((batch_size, model.nv))
         self._models = [model] * batch_size
+        self.version = 0  # bumped whenever the state changes, so derived quantities can be cached
 
     @property
     def qpos(self) -> np.ndarray:
@@ -86,6 +87,7 @@ class BatchedPhysics:
             qpos: their new joint positions, (len(ids), nq); home when None.
             qvel: their new joint velocities, (len(ids), nv); zero when None.
         """
+        self.version += 1
         self.state[ids] = self._home_state
         if qpos is not None:
             self.state[ids, self._qpos_slice] = qpos
@@ -108,6 +110,7 @@ class BatchedPhysics:
             skip_checks=True,
         )
         self.state[:] = self._trajectory[:, -1]
+        self.version += 1
         return self.sensordata
 
     def diverged(self) -> np.ndarray:

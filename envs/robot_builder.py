@@ -6,7 +6,8 @@ robot's joints are driven by velocity servos (one per DoF) whose limits come fro
 
 Contact filtering: robot geoms use :data:`ROBOT_CONTYPE` / :data:`ROBOT_CONAFFINITY` and world
 objects must use :data:`WORLD_CONTYPE` / :data:`WORLD_CONAFFINITY`, so robots touch the world
-(balls, planks, the floor) but never themselves or each other.
+(balls, planks) but never themselves or each other. The floor has its own :data:`FLOOR_CONTYPE`;
+whether robots touch it is the arena's choice (see :func:`unn_rl.envs.arena.make_arena_spec`).
 """
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ EFFECTOR_SITE = "effector"
 BASE_BODY = "base"
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
 WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
+FLOOR_CONTYPE = 4
 
 _GEOM = mujoco.mjtGeom
 _JOINT_TYPES = {"hinge": mujoco.mjtJoint.mjJNT_HINGE, "slide": mujoco.mjtJoint.mjJNT_SLIDE}

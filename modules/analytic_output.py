@@ -55,7 +55,9 @@ class AnalyticOutputModule(torch.nn.Module):
         angular_weight: weight ``w`` of the angular rows; the default measures twist errors in
             normalised command units (see the module docstring).
         limit_margin: distance to a joint limit (rad or m) inside which a joint is not driven
-            further towards that limit.
+            further towards that limit. It must exceed the stopping distance: a joint at full
+            speed goes on for one control step and then the servo's lag (I / kv), about 0.06 rad
+            for the shipped arms at 2.5 rad/s and 50 Hz.
     """
 
     def __init__(
@@ -65,7 +67,7 @@ class AnalyticOutputModule(torch.nn.Module):
         damping: float = 0.05,
         singular_threshold: float = 0.03,
         angular_weight: float = keys.COMMAND_LINEAR_SCALE / keys.COMMAND_ANGULAR_SCALE,
-        limit_margin: float = 0.05,
+        limit_margin: float = 0.1,
     ):
         super().__init__()
         if damping <= 0 or singular_threshold < 0 or angular_weight <= 0 or limit_margin < 0:
@@ -74,8 +76,9 @@ class AnalyticOutputModule(torch.nn.Module):
                 f"{damping}, {singular_threshold}, {angular_weight}, {limit_margin}"
             )
         joints = config.joints
-        names = [n.rsplit("/", 1)[-1] for n in chain.joint_names]
-        if names != [j.name for j in joints]:
+        if len(chain.joint_names) != len(joints) or not all(
+            name.endswith(j.name) for name, j in zip(chain.joint_names, joints)
+        ):
             raise ValueError(
                 f"chain joints {chain.joint_names} are not the joints of robot {config.name!r} "
                 f"({[j.name for j in joints]}) in order"
@@ -137,7 +140,7 @@ class AnalyticOutputModule(torch.nn.Module):
             damping_sq = self.damping**2 * (1.0 - ratio**2)
         else:
             damping_sq = torch.full_like(sigma_min, self.damping**2)
-        # Never exactly 0 at sigma_min = threshold: keeps the solve regular in rounding too.
+        # A floor of eps, not 0: the system stays regular under rounding at sigma_min ~ threshold.
         damping_sq = damping_sq.clamp_min(torch.finfo(jac.dtype).eps)[..., None, None]
         if self.nv <= 6:
             rhs = torch.einsum("...ji,...j->...i", jac, wtwist)

@@ -24,7 +24,9 @@ _SLIDE, _HINGE = int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HIN
 
 
 def _rotate(rot: torch.Tensor, vec: torch.Tensor) -> torch.Tensor:
-    return torch.einsum("...ij,...j->...i", rot, vec)
+    if vec.dim() == 1:  # a constant of the model: one matmul for the whole batch
+        return rot @ vec
+    return (rot @ vec[..., None])[..., 0]
 
 
 class KinematicChain(torch.nn.Module):

@@ -14,17 +14,23 @@ from unn_rl.modules.kinematics import KinematicChain
 
 ARMS = [name for name in available_robots() if load_robot_config(name).kind == "arm"]
 CONTROL_DT, PHYSICS_STEPS = 0.02, 4  # 50 Hz control over the arena's 0.005 s physics step
-SETTLE_STEPS, MEASURE_STEPS = 2, 15  # control steps: 0.04 s of settling, 0.3 s measured
+# Control steps: 0.16 s of settling (the servo lag I / kv is up to 0.03 s, on the generic arms'
+# shoulders), then 0.24 s measured.
+SETTLE_STEPS, MEASURE_STEPS = 8, 12
 PEAK_JOINT_SPEED = 0.25  # rad/s of the fastest joint in the test motion
 COMMAND_SCALE = np.array([keys.COMMAND_LINEAR_SCALE] * 3 + [keys.COMMAND_ANGULAR_SCALE] * 3)
 
 
 class Arm:
-    """One arm in an arena, its float64 chain and DLS module, and its actuators in chain DoF order."""
+    """One arm in an arena, its float64 chain and DLS module, and its actuators in chain DoF order.
+
+    The arena has no floor: test poses are picked for their kinematics, and some would put links
+    below z = 0, where floor contact, not the module, would decide the motion.
+    """
 
     def __init__(self, name: str):
         self.config = load_robot_config(name)
-        arena = make_arena_spec()
+        arena = make_arena_spec(floor=False)
         robot = attach_robot(arena, self.config, "r/")
         self.model = arena.compile()
         self.data = mujoco.MjData(self.model)
@@ -113,7 +119,8 @@ def test_tracks_a_feasible_twist_in_closed_loop(arm):
 
     The twist is J(q0) @ qdot0 for a seeded qdot0, so it is feasible at the start; for the 4- and
     5-DoF arms it drifts out of the range of J as the arm moves, which the short horizon bounds.
-    The error is measured in normalised command units, the metric the module minimises.
+    The error is measured in normalised command units, the metric the module minimises, and on the
+    linear part alone.
     """
     q0 = arm.good_pose()
     arm.data.qpos[arm.qpos_idx] = q0
@@ -142,15 +149,17 @@ def test_tracks_a_feasible_twist_in_closed_loop(arm):
         return float(np.mean(np.linalg.norm(err, axis=-1) / np.linalg.norm(ref, axis=-1)))
 
     error = relative((realised - desired) / COMMAND_SCALE, desired[None] / COMMAND_SCALE)
+    linear = relative(realised[:, :3] - desired[:3], desired[None, :3])
     figures = (
         f"{arm.config.name}: relative twist error {error:.2%} in command units "
-        f"({relative(realised - desired, desired[None]):.2%} in SI units; "
-        f"linear {relative(realised[:, :3] - desired[:3], desired[None, :3]):.2%}, "
+        f"({relative(realised - desired, desired[None]):.2%} in SI units; linear {linear:.2%}, "
         f"angular {relative(realised[:, 3:] - desired[3:], desired[None, 3:]):.2%}; "
         f"servo tracking alone {relative((realised - applied) / COMMAND_SCALE, desired[None] / COMMAND_SCALE):.2%})"
     )
     print(figures)
     assert error < 0.05, figures
+    # The position part, the one tasks need most, is held to the same target on its own.
+    assert linear < 0.05, figures
 
 
 def test_velocity_limit_scales_the_whole_vector(arm):
@@ -187,21 +196,23 @@ def test_joint_at_a_limit_is_not_pushed_beyond_it(arm):
         away = arm.module(-command, torch.tensor(q), zeros).numpy()
         assert sign * away[i] < -0.05, f"joint {i} inside the margin cannot leave the limit: {away}"
 
-    # Closed loop, driving joint i into its upper limit for 0.5 s: it stops at the margin, where
-    # without the module's limit handling it would run into MuJoCo's limit at the range's end.
+    # Closed loop, driving joint i into its upper limit at full speed for 0.5 s: it stops inside
+    # the margin, short of MuJoCo's limit, which it would otherwise run into (0.02-0.03 rad past it).
     q = arm.good_pose()
-    q[i] = arm.upper[i] - 3 * margin
+    q[i] = arm.upper[i] - 0.3
     arm.data.qpos[arm.qpos_idx] = q
     mujoco.mj_forward(arm.model, arm.data)
-    highest = -np.inf
+    path = []
     for _ in range(25):
         qdot = np.zeros(arm.chain.nv)
-        qdot[i] = 1.0
+        qdot[i] = arm.max_velocity[i]
         command = arm.jacobian(arm.data.qpos[arm.qpos_idx]) @ qdot / COMMAND_SCALE
-        arm.control_step(arm.action(command))
-        highest = max(highest, arm.data.qpos[arm.qpos_idx[i]])
-    # One control step at 1 rad/s may carry it 0.02 rad into the margin before the module sees it.
-    assert arm.upper[i] - 3 * margin + 0.1 < highest <= arm.upper[i] - margin + 1.0 * CONTROL_DT + 1e-3, highest
+        action = arm.action(command)
+        arm.control_step(action, lambda: path.append(arm.data.qpos[arm.qpos_idx[i]]))
+    highest, final_speed = max(path), arm.data.qvel[arm.dof_idx[i]]
+    assert arm.upper[i] - margin <= highest < arm.upper[i], (highest, arm.upper[i])
+    # Held still: what motion is left comes from the other joints' dynamic coupling.
+    assert action[i] == 0 and abs(final_speed) < 0.02 * arm.max_velocity[i], (action, final_speed)
 
 
 def test_output_is_finite_and_bounded_anywhere():

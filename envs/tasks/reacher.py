@@ -47,6 +47,7 @@ class _LimbTarget:
         self.pos = torch.zeros(batch_size, 3, dtype=torch.float64)
         self.rot = torch.eye(3, dtype=torch.float64).repeat(batch_size, 1, 1)
         self.reference = torch.zeros(batch_size, limb.nq, dtype=torch.float64)
+        self._cached_version, self._cached_pose = None, None
 
     def draw(self, rngs: list[np.random.Generator], fraction: float) -> np.ndarray:
         lo, hi = self.lower.numpy(), self.upper.numpy()
@@ -54,7 +55,11 @@ class _LimbTarget:
         return np.stack([mid + half * rng.uniform(-1, 1, len(lo)) for rng in rngs])
 
     def effector(self, physics: BatchedPhysics):
-        return self.chain(torch.from_numpy(physics.qpos[:, self.limb.qpos_indices]))
+        # Observation, reward and metrics all need the pose of the same state: compute it once.
+        if self._cached_version != physics.version:
+            self._cached_pose = self.chain(torch.from_numpy(physics.qpos[:, self.limb.qpos_indices]))
+            self._cached_version = physics.version
+        return self._cached_pose
 
 
 class Reacher(Task):
