@@ -117,9 +117,13 @@ class Tennis(Task):
         pos = self.hcl_home if config.kind == "virtual" else (0.0, 0.0, 0.0)
         robot = attach_robot(arena, config, f"{LIMB}/", pos=pos)
         arena.geom(robot.name("paddle")).solref = _BOUNCY
-        for name, geom in (("ball_wall", "wall"), ("ball_paddle", robot.name("paddle"))):
+        # A paddle hit is a contact with any geom of the body holding the paddle: the link's own
+        # end cap sits at the paddle's centre, and a hit there is a paddle hit too.
+        paddle_body = arena.geom(robot.name("paddle")).parent.name
+        for name, objtype, other in (("ball_wall", mujoco.mjtObj.mjOBJ_GEOM, "wall"),
+                                     ("ball_paddle", mujoco.mjtObj.mjOBJ_BODY, paddle_body)):
             arena.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_CONTACT, objtype=mujoco.mjtObj.mjOBJ_GEOM,
-                             objname="ball", reftype=mujoco.mjtObj.mjOBJ_GEOM, refname=geom, intprm=[1, 0, 1])
+                             objname="ball", reftype=objtype, refname=other, intprm=[1, 0, 1])
         return arena, {LIMB: robot}
 
     def bind(self, model, limbs, batch_size):

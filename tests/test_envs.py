@@ -1,0 +1,99 @@
+"""The batched TorchRL envs: specs, batch independence, Tennis bounce counting, divergence."""
+import numpy as np
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from unn_rl import keys
+from unn_rl.envs.robot_config import available_robots, load_robot_config
+from unn_rl.envs.tasks.base import TaskInterfaceError
+from unn_rl.envs.tasks.reacher import Reacher
+from unn_rl.envs.tasks.tennis import Tennis
+from unn_rl.envs.unn_env import INFO, UNNEnv
+
+KINDS = {name: load_robot_config(name).kind for name in available_robots()}
+PAIRINGS = [(Reacher, n) for n, k in KINDS.items() if k in ("arm", "leg")] + \
+           [(Tennis, n) for n, k in KINDS.items() if k in ("arm", "virtual")]
+
+
+@pytest.mark.parametrize("task, robot", PAIRINGS, ids=[f"{t.name}-{r}" for t, r in PAIRINGS])
+def test_specs_and_random_episode(task, robot):
+    env = UNNEnv(task({"arm": load_robot_config(robot)}), batch_size=4)
+    check_env_specs(env)
+    rollout = env.rollout(60, break_when_any_done=False)
+    assert all(torch.isfinite(v).all() for v in rollout.values(True, True) if v.dtype.is_floating_point)
+    assert rollout["next", INFO, "diverged"].sum() == 0
+    env.close()
+
+
+def test_wrong_robot_for_task_is_refused():
+    with pytest.raises(TaskInterfaceError, match="'leg_type1' is a leg, but limb 'arm' takes arm or virtual"):
+        Tennis({"arm": load_robot_config("leg_type1")})
+    with pytest.raises(TaskInterfaceError, match="needs limbs"):
+        Tennis({"left": load_robot_config("kuka")})
+
+
+@pytest.mark.parametrize("task", [Reacher, Tennis])
+def test_one_env_of_a_batch_matches_a_batch_of_one(task):
+    """Same seed and actions: simulation 0 of 16 follows exactly the trajectory of a batch of 1."""
+    big = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=16, seed=7)
+    small = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=1, seed=7, nthread=0)
+    generator = torch.Generator().manual_seed(0)
+    td_big, td_small = big.reset(), small.reset()
+    episodes = 0
+    for _ in range(150):
+        action = torch.rand(16, 5, generator=generator) * 2 - 1
+        td_big["arm", "action"], td_small["arm", "action"] = action, action[:1]
+        out_big, td_big = big.step_and_maybe_reset(td_big)
+        out_small, td_small = small.step_and_maybe_reset(td_small)
+        for key in [("next", "arm", "joint_pos"), ("next", "task_obs"), ("next", "reward"), ("next", "done")]:
+            assert torch.equal(out_big[key][:1], out_small[key]), key
+        episodes += int(out_small["next", "done"].sum())
+    assert episodes >= 1  # the check covered partial resets too
+    big.close(), small.close()
+
+
+def _still_paddle_tennis(**serve):
+    task = Tennis({"arm": load_robot_config("hcl")}, gravity=0.0, serve_elevation=(0, 0), serve_azimuth=(0, 0),
+                  serve_speed=(2.0, 2.0), time_limit=200, **serve)
+    return UNNEnv(task, batch_size=2)
+
+
+def _run_still(env, steps):
+    td = env.reset()
+    bounces = hits = 0
+    for _ in range(steps):
+        td[keys.action("arm")] = torch.zeros(2, 6)
+        out, td = env.step_and_maybe_reset(td)
+        bounces += out["next", INFO, "bounces"][0].item()
+        hits += out["next", INFO, "paddle_hits"][0].item()
+        if out["next", "done"][0]:
+            break
+    return bounces, hits
+
+
+def test_ball_sent_by_the_paddle_counts_as_bounces():
+    env = _still_paddle_tennis(serve_box=((0.8, 0.8), (0.0, 0.0), (0.9, 0.9)), serve_to_wall=0.0)
+    bounces, hits = _run_still(env, 150)
+    assert hits >= 2 and bounces >= 1 and bounces <= hits
+    env.close()
+
+
+def test_serve_into_the_wall_alone_counts_nothing():
+    env = _still_paddle_tennis(serve_box=((0.8, 0.8), (0.6, 0.6), (0.9, 0.9)), serve_to_wall=1.0)
+    bounces, hits = _run_still(env, 150)
+    assert hits == 0 and bounces == 0
+    env.close()
+
+
+def test_diverged_simulation_is_reset_and_counted_others_keep_going():
+    env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=4)
+    td = env.reset()
+    td["arm", "action"] = torch.zeros(4, 5)
+    env.physics.qvel[2, 0] = np.nan
+    out, td = env.step_and_maybe_reset(td)
+    diverged = out["next", INFO, "diverged"].reshape(-1)
+    assert diverged.tolist() == [0, 0, 1, 0]
+    assert out["next", "truncated"].reshape(-1).tolist()[2] and not out["next", "terminated"].reshape(-1)[2]
+    assert torch.isfinite(out["next", "arm", "joint_pos"]).all() and np.isfinite(env.physics.state).all()
+    env.close()
