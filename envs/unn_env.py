@@ -6,6 +6,10 @@ are reported under ``("info", name)``. Finished simulations are reset alone (Tor
 ``_reset``), each from its own random generator seeded by (seed, index), so simulation ``i``
 follows the same trajectory whatever the batch size. A simulation whose state diverges (NaN or
 infinite values) is reset and its episode marked truncated; ``("info", "diverged")`` counts it.
+
+Actions are checked before they reach MuJoCo: a missing key, a wrong shape, a non-floating dtype,
+another device or a NaN / infinite value raises :class:`ActionError` naming the key and the
+problem; values outside [-1, 1] are clipped and ``("info", "clipped_actions")`` counts them.
 """
 from __future__ import annotations
 
@@ -22,6 +26,11 @@ from unn_rl.envs.tasks.base import Task
 
 INFO = "info"
 DIVERGED = "diverged"
+CLIPPED = "clipped_actions"
+
+
+class ActionError(ValueError):
+    """An action the env refuses (wrong key, shape, dtype, device, or non-finite values)."""
 
 
 class UNNEnv(EnvBase):
@@ -59,7 +68,7 @@ class UNNEnv(EnvBase):
             )
             action[limb.name] = Composite({keys.ACTION: Bounded(-1.0, 1.0, (*n, limb.action_dim))}, shape=n)
         observation[keys.TASK_OBS] = Unbounded((*n, self.task.task_obs_dim))
-        info_names = [*self.task.reward_terms_names(), *self.task.metric_names(), DIVERGED]
+        info_names = [*self.task.reward_terms_names(), *self.task.metric_names(), DIVERGED, CLIPPED]
         observation[INFO] = Composite({name: Unbounded((*n, 1)) for name in info_names}, shape=n)
         self.observation_spec = Composite(observation, shape=n)
         self.action_spec = Composite(action, shape=n)
@@ -105,10 +114,33 @@ class UNNEnv(EnvBase):
             self.task.initialize_episodes(self.physics, ids, [self._rngs[i] for i in ids])
             self._step_count[ids] = 0
 
+    def _checked_action(self, tensordict: TensorDictBase, limb: Limb) -> np.ndarray:
+        key = keys.action(limb.name)
+        where = f"action {'/'.join(key)!r} of env {self.task.name!r}"
+        action = tensordict.get(key, None)
+        if action is None:
+            raise ActionError(f"{where} is missing; the env's action keys are {self.action_keys}")
+        if not isinstance(action, torch.Tensor):
+            raise ActionError(f"{where} must be a torch.Tensor, got {type(action).__name__}")
+        expected = (*self.batch_size, limb.action_dim)
+        if tuple(action.shape) != expected:
+            raise ActionError(f"{where} has shape {list(action.shape)}, expected {list(expected)}")
+        if not action.dtype.is_floating_point:
+            raise ActionError(f"{where} has dtype {action.dtype}, expected a floating dtype")
+        if action.device != self.device:
+            raise ActionError(f"{where} is on {action.device}, the env runs on {self.device}")
+        action = action.detach().numpy().astype(np.float64)
+        if not np.isfinite(action).all():
+            bad = np.argwhere(~np.isfinite(action))[0]
+            raise ActionError(f"{where} holds a non-finite value at simulation {bad[0]}, entry {bad[1]}")
+        return action
+
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         qpos = self.physics.qpos
+        clipped = np.zeros(self.batch_size[0])
         for limb in self.limbs:
-            action = tensordict.get(keys.action(limb.name)).detach().cpu().numpy().astype(np.float64)
+            action = self._checked_action(tensordict, limb)
+            clipped += (np.abs(action) > 1.0).sum(axis=1)
             self._ctrl[:, limb.actuator_indices] = limb.ctrl(np.clip(action, -1.0, 1.0), qpos[:, limb.qpos_indices])
         sensordata = self.physics.step(self._ctrl)
         self._step_count += 1
@@ -125,6 +157,7 @@ class UNNEnv(EnvBase):
         out = self._observe()
         out[INFO] = {name: value.reshape(-1, 1).to(torch.float32) for name, value in {**terms, **metrics}.items()}
         out[INFO][DIVERGED] = torch.from_numpy(diverged).reshape(-1, 1).to(torch.float32)
+        out[INFO][CLIPPED] = torch.from_numpy(clipped).reshape(-1, 1).to(torch.float32)
         out["reward"] = reward.reshape(-1, 1).to(torch.float32)
         out[keys.TERMINATED] = torch.from_numpy(terminated).reshape(-1, 1)
         out[keys.TRUNCATED] = torch.from_numpy(truncated).reshape(-1, 1)
