@@ -81,6 +81,17 @@ class UNNEnv(EnvBase):
         """The observation keys a policy reads: every observation but the ``info`` reports."""
         return [k for k in self.observation_spec.keys(True, True) if not (isinstance(k, tuple) and k[0] == INFO)]
 
+    def generator_states(self) -> list[dict]:
+        """The state of each simulation's random generator (for checkpoints)."""
+        return [rng.bit_generator.state for rng in self._rngs]
+
+    def set_generator_states(self, states: list[dict]) -> None:
+        """Restores :meth:`generator_states`, so a resumed run draws new episodes, not the first ones again."""
+        if len(states) != len(self._rngs):
+            raise ValueError(f"{len(states)} generator states for a batch of {len(self._rngs)} simulations")
+        for rng, state in zip(self._rngs, states):
+            rng.bit_generator.state = state
+
     def _set_seed(self, seed: int | None) -> None:
         self._seed = 0 if seed is None else int(seed)
         self._rngs = [np.random.default_rng([self._seed, i]) for i in range(self.batch_size[0])]

@@ -35,11 +35,12 @@ import json
 import math
 import os
 import sys
-import tempfile
 import zipfile
 from typing import Any
 
 import torch
+
+from unn_rl.atomic import atomic_write
 from torch import nn
 
 import unn_rl
@@ -146,32 +147,7 @@ def _checksum(payload: dict[str, Any]) -> str:
 
 
 def _write_atomic(path: str, payload: dict[str, Any]) -> None:
-    folder = os.path.dirname(path) or "."
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    try:  # Make the rename itself durable; not every platform lets a folder be opened.
-        dir_fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(dir_fd)
-    except OSError:
-        pass
-    finally:
-        os.close(dir_fd)
+    atomic_write(path, lambda f: torch.save(payload, f))
 
 
 # --------------------------------------------------------------------------------------------------

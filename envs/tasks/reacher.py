@@ -106,7 +106,7 @@ class Reacher(Task):
             value = np.asarray(posture.get(name, np.zeros(config.dof)), dtype=np.float64)
             if value.shape != (config.dof,):
                 raise ValueError(f"reacher posture for limb {name!r} ({config.name}) needs {config.dof} values, "
-                                 f"got {list(value)}")
+                                 f"got {value.tolist()}")
             self.postures[name] = value
         self.target_range, self.min_target_height = target_range, min_target_height
         self.random_start, self.ik_scale, self.reach_scale, self.spacing = random_start, ik_scale, reach_scale, spacing

@@ -1,0 +1,145 @@
+"""Throughput of the Tennis stack on this machine, every figure measured in this one run.
+
+Prints frames/s of: raw MuJoCo stepping of the Tennis model (a plain ``mj_step`` loop over a
+batch, and ``mujoco.rollout``), our TorchRL env stepping with random actions, our end-to-end PPO
+training of the Tennis UNN (collection plus optimisation, the Table 1 PPO settings), and TorchRL's
+stock DMControlEnv-based PPO on ``reacher`` (the fixed baseline), with the ratios between them and
+the peak memory of each training run.
+
+Usage: ``python benchmarks/bench_throughput.py [--frames N] [--baseline-frames N] [--batch B]``.
+One JSON line per measurement goes to stdout, then a summary table.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import os
+import resource
+import time
+
+import mujoco
+import numpy as np
+import torch
+from mujoco import rollout
+
+from unn_rl.envs.robot_config import load_robot_config
+from unn_rl.envs.tasks.tennis import Tennis
+from unn_rl.envs.unn_env import UNNEnv
+
+
+def make_tennis_env(batch: int, robot: str = "kuka", nthread: int = 2) -> UNNEnv:
+    """The Tennis env of the Table 1 runs."""
+    return UNNEnv(Tennis({"arm": load_robot_config(robot)}), batch_size=batch, substeps=4, nthread=nthread)
+
+
+def raw_loop(model: mujoco.MjModel, batch: int, steps: int) -> float:
+    """Physics steps/s of a plain ``mj_step`` loop over ``batch`` MjData, random controls."""
+    datas = [mujoco.MjData(model) for _ in range(batch)]
+    rng = np.random.default_rng(0)
+    ctrl = rng.uniform(-1, 1, (batch, model.nu))
+    start = time.perf_counter()
+    for _ in range(steps):
+        for data, c in zip(datas, ctrl):
+            data.ctrl[:] = c
+            mujoco.mj_step(model, data)
+    return batch * steps / (time.perf_counter() - start)
+
+
+def raw_rollout(model: mujoco.MjModel, batch: int, calls: int, substeps: int, nthread: int) -> float:
+    """Physics steps/s of ``mujoco.rollout``: ``substeps`` steps of the whole batch per call."""
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state0 = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, mujoco.MjData(model), state0, spec)
+    state = np.tile(state0, (batch, 1))
+    ctrl = np.random.default_rng(0).uniform(-1, 1, (batch, substeps, model.nu))
+    out = np.empty((batch, substeps, state.shape[1]))
+    sensors = np.empty((batch, substeps, model.nsensordata))
+    datas = [mujoco.MjData(model) for _ in range(max(1, nthread))]
+    with rollout.Rollout(nthread=nthread) as pool:
+        pool.rollout([model] * batch, datas, state, ctrl, nstep=substeps, state=out, sensordata=sensors)
+        start = time.perf_counter()
+        for _ in range(calls):
+            pool.rollout([model] * batch, datas, state, ctrl, nstep=substeps, state=out, sensordata=sensors,
+                         skip_checks=True)
+            state[:] = out[:, -1]
+    return batch * calls * substeps / (time.perf_counter() - start)
+
+
+def env_random(batch: int, steps: int) -> tuple[float, float]:
+    """(frames/s, physics steps/s) of our env stepped with random actions, resets included."""
+    env = make_tennis_env(batch)
+    td = env.reset()
+    for _ in range(10):
+        td = env.rand_action(td)
+        _, td = env.step_and_maybe_reset(td)
+    start = time.perf_counter()
+    for _ in range(steps):
+        td = env.rand_action(td)
+        _, td = env.step_and_maybe_reset(td)
+    frames = batch * steps / (time.perf_counter() - start)
+    env.close()
+    return frames, frames * env.physics.substeps
+
+
+def _peak_rss_mib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _in_child(target, queue, *args):
+    # Each training run in its own process, so its peak memory is its own.
+    torch.set_num_threads(1)
+    queue.put({**target(*args), "peak_rss_mib": _peak_rss_mib()})
+
+
+def run_isolated(target, *args) -> dict:
+    """Runs ``target(*args)`` in a fresh process; returns its result dict with its peak memory."""
+    ctx = mp.get_context("spawn")
+    queue = ctx.Queue()
+    proc = ctx.Process(target=_in_child, args=(target, queue, *args))
+    proc.start()
+    result = queue.get()
+    proc.join()
+    return result
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--batch", type=int, default=64, help="simulations per env (Table 1 runs' batch)")
+    parser.add_argument("--steps", type=int, default=300, help="policy steps for the stepping benchmarks")
+    parser.add_argument("--frames", type=int, default=200_000, help="frames of our PPO training run")
+    parser.add_argument("--baseline-frames", type=int, default=20_480, help="frames of the stock TorchRL PPO run")
+    args = parser.parse_args(argv)
+    torch.set_num_threads(1)
+    from benchmarks.ppo_runs import stock_torchrl_ppo, tennis_unn_ppo
+
+    model = make_tennis_env(1, nthread=0).model
+    results = {
+        "mujoco_loop": raw_loop(model, args.batch, args.steps * 4),
+        "mujoco_rollout": raw_rollout(model, args.batch, args.steps, 4, nthread=2),
+    }
+    results["env_frames"], results["env_physics"] = env_random(args.batch, args.steps)
+    ours = run_isolated(tennis_unn_ppo, args.frames, args.batch)
+    stock = run_isolated(stock_torchrl_ppo, args.baseline_frames)
+    rows = [
+        ("raw mj_step loop (physics steps/s)", results["mujoco_loop"], ""),
+        ("raw mujoco.rollout, 2 threads (physics steps/s)", results["mujoco_rollout"], ""),
+        ("our env, random actions (frames/s)", results["env_frames"], ""),
+        ("our env, random actions (physics steps/s)", results["env_physics"],
+         f"{results['env_physics'] / results['mujoco_rollout']:.0%} of raw rollout"),
+        ("our PPO, Tennis UNN end to end (frames/s)", ours["frames_per_s"],
+         f"{ours['frames_per_s'] / stock['frames_per_s']:.1f}x stock TorchRL; peak {ours['peak_rss_mib']:.0f} MiB"),
+        ("stock TorchRL PPO, DMControl reacher (frames/s)", stock["frames_per_s"], f"peak {stock['peak_rss_mib']:.0f} MiB"),
+    ]
+    for name, value, note in rows:
+        print(json.dumps({"measure": name, "value": round(value, 1), "note": note}))
+    print("\n| measure | value | note |\n|---|---|---|")
+    for name, value, note in rows:
+        print(f"| {name} | {value:,.0f} | {note} |")
+    print(f"\nmachine: {os.cpu_count()} cores, torch threads 1, batch {args.batch}, "
+          f"our PPO {args.frames} frames, stock PPO {args.baseline_frames} frames")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,49 @@
+# Config of train.py. Every section is checked before any work starts: an unknown key or a wrong
+# value fails with a message naming it (e.g. `ppo.lr=-1`, `+ppo.lrr=1`).
+defaults:
+  - task: reacher
+  - robot: kuka
+  - mode: primitive
+  - logger: local
+  - _self_
+
+ppo:                          # unn_rl.ppo.PPOConfig
+  total_frames: 1000000       # env steps, summed over the batch of simulations
+  frames_per_batch: 4096      # a multiple of env.batch_size
+  epochs: 5
+  minibatch_size: 512
+  lr: 3.0e-4
+  anneal_lr: true             # linearly to 0 over total_frames
+  gamma: 0.99
+  lmbda: 0.95
+  clip_epsilon: 0.2
+  entropy_coef: 1.0e-3
+  critic_coef: 0.5
+  max_grad_norm: 0.5
+  normalize_advantage: true
+  critic_hidden: [64, 64]
+  checkpoint_every: 10        # batches
+
+env:                          # unn_rl.envs.unn_env.UNNEnv
+  batch_size: 64              # simulations stepped together
+  substeps: 4                 # physics steps per policy step
+  nthread: 2                  # threads stepping the physics
+  seed: 0                     # also seeds the networks' initialisation
+
+eval:                         # deterministic policy, after training
+  episodes: 100
+  batch_size: ${env.batch_size}
+  seed: 1000                  # other episodes than training's
+
+torch_threads: 1
+resume: true                  # continue from run_dir/checkpoint.pt when there is one
+run_dir: ${hydra:runtime.output_dir}
+
+hydra:
+  run:
+    dir: outputs/${mode.name}/${task.name}-${robot.name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: multirun/${mode.name}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false              # relative paths stay relative to where train.py was started

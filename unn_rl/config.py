@@ -1,0 +1,159 @@
+"""Config schemas checked before any work: an unknown key or a wrong value fails naming it.
+
+Each config section is a dataclass whose ``__post_init__`` checks its values;
+:func:`load_section` merges a Hydra/OmegaConf node onto it and turns every problem into a
+:class:`ConfigError` naming the full key (``ppo.lrr``, ``ppo.lr``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Any, Optional, TypeVar
+
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+class ConfigError(ValueError):
+    """A config entry with an unknown key or a wrong value; the message names the entry."""
+
+
+class _FieldError(ValueError):
+    """Raised by a schema's checks; :func:`load_section` prefixes the section's name."""
+
+    def __init__(self, field: str, text: str):
+        super().__init__(f"{field}: {text}")
+        self.field, self.text = field, text
+
+
+def check_field(ok: bool, field: str, text: str) -> None:
+    """Raises the error :func:`load_section` reports as ``section.field: text`` unless ``ok``."""
+    if not ok:
+        raise _FieldError(field, text)
+
+
+@dataclasses.dataclass
+class PPOConfig:
+    """PPO hyper-parameters and the loop's budget.
+
+    Attributes:
+        total_frames: env steps (summed over the batch of simulations) to train for.
+        frames_per_batch: env steps per collected batch; a multiple of the env's batch size.
+        epochs: passes over each batch.
+        minibatch_size: samples per gradient step.
+        lr: Adam learning rate (annealed linearly to 0 over the run when ``anneal_lr``).
+        anneal_lr: anneal the learning rate.
+        gamma: discount.
+        lmbda: GAE lambda.
+        clip_epsilon: PPO ratio clip.
+        entropy_coef: entropy bonus weight.
+        critic_coef: value loss weight.
+        max_grad_norm: gradient-norm clip over all optimised parameters.
+        normalize_advantage: standardise advantages per minibatch.
+        critic_hidden: hidden layer sizes of the critic MLP (tanh).
+        checkpoint_every: batches between checkpoints (one is also written at the end).
+    """
+
+    total_frames: int = 1_000_000
+    frames_per_batch: int = 4096
+    epochs: int = 5
+    minibatch_size: int = 512
+    lr: float = 3e-4
+    anneal_lr: bool = True
+    gamma: float = 0.99
+    lmbda: float = 0.95
+    clip_epsilon: float = 0.2
+    entropy_coef: float = 1e-3
+    critic_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    normalize_advantage: bool = True
+    critic_hidden: list[int] = dataclasses.field(default_factory=lambda: [64, 64])
+    checkpoint_every: int = 10
+
+    def __post_init__(self):
+        for name in ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"):
+            check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+        check_field(self.minibatch_size <= self.frames_per_batch, "minibatch_size",
+                    f"{self.minibatch_size} is larger than frames_per_batch {self.frames_per_batch}")
+        for name in ("lr", "clip_epsilon", "max_grad_norm"):
+            check_field(getattr(self, name) > 0, name, f"must be > 0, got {getattr(self, name)}")
+        for name in ("gamma", "lmbda"):
+            check_field(0 <= getattr(self, name) <= 1, name, f"must be in [0, 1], got {getattr(self, name)}")
+        for name in ("entropy_coef", "critic_coef"):
+            check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
+        check_field(len(self.critic_hidden) > 0 and all(h >= 1 for h in self.critic_hidden), "critic_hidden",
+                    f"needs one or more positive layer sizes, got {list(self.critic_hidden)}")
+
+
+WANDB_MODES = ("offline", "online", "disabled")
+
+
+@dataclasses.dataclass
+class WandbConfig:
+    """Where the wandb run goes.
+
+    Attributes:
+        enabled: log to wandb at all.
+        mode: ``"offline"`` (files under ``<run_dir>/wandb``, sync later), ``"online"`` or ``"disabled"``.
+        project: wandb project.
+        entity: wandb entity (team or user), None for the default.
+        group: wandb group, e.g. a sweep's name.
+        tags: wandb tags.
+    """
+
+    enabled: bool = True
+    mode: str = "offline"
+    project: str = "unn_rl"
+    entity: Optional[str] = None
+    group: Optional[str] = None
+    tags: list[str] = dataclasses.field(default_factory=list)
+
+
+@dataclasses.dataclass
+class LoggerConfig:
+    """How a run reports.
+
+    Attributes:
+        csv: name of the CSV file in the run folder (always written: it is the run's record).
+        progress_bar: show a tqdm bar (frames, frames/s, mean return).
+        wandb: the wandb settings.
+    """
+
+    csv: str = "progress.csv"
+    progress_bar: bool = True
+    wandb: WandbConfig = dataclasses.field(default_factory=WandbConfig)
+
+    def __post_init__(self):
+        check_field(bool(self.csv) and os.path.basename(self.csv) == self.csv, "csv",
+                    f"must be a plain file name, got {self.csv!r}")
+        # Checked here rather than in WandbConfig, so that the message names the full key.
+        check_field(self.wandb.mode in WANDB_MODES, "wandb.mode",
+                    f"must be one of {list(WANDB_MODES)}, got {self.wandb.mode!r}")
+
+
+T = TypeVar("T")
+
+
+def load_section(name: str, node: Any, schema: type[T]) -> T:
+    """Checks one config section against its dataclass schema and returns it as that dataclass.
+
+    Args:
+        name: the section's name in the config (used in error messages, e.g. ``"ppo"``; ``""``
+            for top-level keys).
+        node: the section (a DictConfig or mapping; None for all defaults).
+        schema: a dataclass whose ``__post_init__`` checks the values.
+
+    Raises:
+        ConfigError: an unknown key, a value of the wrong type or out of range, naming
+            ``name.key`` (e.g. ``ppo.lrr``, ``ppo.lr``).
+    """
+    try:
+        if OmegaConf.is_config(node):  # resolve interpolations while the whole config is in reach
+            node = OmegaConf.to_container(node, resolve=True)
+        merged = OmegaConf.merge(OmegaConf.structured(schema), node if node is not None else {})
+        return OmegaConf.to_object(merged)
+    except OmegaConfBaseException as exc:
+        key = ".".join(part for part in (name, getattr(exc, "full_key", None)) if part)
+        raise ConfigError(f"invalid config {key}: {str(exc).splitlines()[0]}") from None
+    except _FieldError as exc:
+        key = ".".join(part for part in (name, exc.field) if part)
+        raise ConfigError(f"invalid config {key}: {exc.text}") from None

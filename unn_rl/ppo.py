@@ -1,0 +1,276 @@
+"""PPO on TorchRL's own parts: critic, loss, advantage, a resumable training loop, logging, evaluation.
+
+The actor is any pipeline of :mod:`unn_rl.pipeline` with one trained stage; PPO reads that stage's
+sample and log-probability (:func:`~unn_rl.pipeline.ppo_keys`). The loop is TorchRL's
+:class:`~torchrl.collectors.Collector` over the batched :class:`~unn_rl.envs.unn_env.UNNEnv`,
+:class:`~torchrl.objectives.value.GAE` and :class:`~torchrl.objectives.ClipPPOLoss`, minibatches
+from a TorchRL replay buffer, and Adam on the trainable parameters only.
+
+A run lives in one folder (:mod:`unn_rl.checkpoint`, :mod:`unn_rl.run_logging`)::
+
+    checkpoint.pt   actor, critic, optimiser, frame count, RNG states, logger state (atomic writes)
+    progress.csv    one row per batch: frames, frames/s, episode return, every info mean, losses
+    wandb/          the wandb run (offline unless the logger config says otherwise)
+
+Started again on the same folder it resumes from the checkpoint; the CSV then holds every logged
+batch exactly once.
+"""
+from __future__ import annotations
+
+import collections
+import dataclasses
+import math
+import os
+import time
+import warnings
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModule
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
+from torchrl.envs import EnvBase
+from torchrl.modules import MLP, ValueOperator
+from torchrl.objectives import ClipPPOLoss
+from torchrl.objectives.value import GAE
+
+from unn_rl import keys
+from unn_rl.atomic import remove_stale_temporaries
+from unn_rl.checkpoint import (
+    CHECKPOINT, CHECKPOINT_FORMAT, CHECKPOINT_VERSION, get_rng_states, load_checkpoint, save_checkpoint,
+    set_rng_states,
+)
+from unn_rl.config import ConfigError, PPOConfig
+from unn_rl.envs.unn_env import INFO
+from unn_rl.modules.vanilla import vanilla_in_keys
+from unn_rl.pipeline import ppo_keys
+from unn_rl.run_logging import RunLogger
+
+LOSS_FIGURES = ("loss_objective", "loss_critic", "loss_entropy", "entropy", "kl_approx", "clip_fraction",
+                "explained_variance")
+
+
+def observation_keys(env: EnvBase) -> list:
+    """The full observation, in order: every limb's joint_pos and joint_vel, then the task observation.
+
+    The limbs are read from the env's action keys ``(limb, "action")``.
+    """
+    limbs = [key[0] for key in env.action_keys]
+    return vanilla_in_keys(limbs)
+
+
+def make_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueOperator:
+    """The critic: a tanh MLP over the full observation, writing ``"state_value"``.
+
+    Args:
+        env: the env; the input size is read from its observation spec.
+        hidden: hidden layer sizes.
+    """
+    in_keys = observation_keys(env)
+    in_dim = sum(env.observation_spec[key].shape[-1] for key in in_keys)
+    # torchrl's MLP concatenates its inputs along the last dimension.
+    mlp = MLP(in_features=in_dim, out_features=1, num_cells=list(hidden), activation_class=torch.nn.Tanh)
+    return ValueOperator(mlp, in_keys=in_keys)
+
+
+def make_loss(actor: TensorDictModule, critic: TensorDictModule, stage: str, cfg: PPOConfig
+              ) -> tuple[ClipPPOLoss, GAE]:
+    """ClipPPOLoss on the trained stage's sample and log-prob, and the GAE that feeds it.
+
+    Args:
+        actor: the pipeline (a ProbabilisticTensorDictSequential) with ``stage`` trained.
+        critic: the value network (:func:`make_value_network`).
+        stage: the trained stage (its :func:`~unn_rl.pipeline.ppo_keys` are the action pair).
+        cfg: clip, entropy and critic coefficients, gamma and lambda.
+
+    Returns:
+        The loss module and the advantage module.
+    """
+    loss = ClipPPOLoss(actor, critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
+                       critic_coeff=cfg.critic_coef, loss_critic_type="l2",
+                       normalize_advantage=cfg.normalize_advantage)
+    action, log_prob = ppo_keys(stage)
+    loss.set_keys(action=action, sample_log_prob=log_prob)
+    # vectorized=None would silently fall back to the Python-loop estimator in torchrl 0.15.
+    advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, vectorized=True)
+    return loss, advantage
+
+
+class EpisodeTracker:
+    """Sums rewards per simulation across batches and reports the episodes that end.
+
+    Args:
+        n: number of simulations.
+    """
+
+    def __init__(self, n: int):
+        self.returns = torch.zeros(n)
+        self.lengths = torch.zeros(n, dtype=torch.long)
+
+    def update(self, data: TensorDictBase) -> tuple[list[float], list[int]]:
+        """Consumes a batch shaped (simulations, time); returns the completed episodes' returns and lengths."""
+        reward = data["next", "reward"].reshape(*data.batch_size)
+        done = data["next", keys.DONE].reshape(*data.batch_size)
+        returns, lengths = [], []
+        for t in range(data.batch_size[-1]):
+            self.returns += reward[:, t]
+            self.lengths += 1
+            ended = done[:, t]
+            if ended.any():
+                returns += self.returns[ended].tolist()
+                lengths += self.lengths[ended].tolist()
+                self.returns[ended] = 0.0
+                self.lengths[ended] = 0
+        return returns, lengths
+
+
+def _mean(values: Sequence[float]) -> float:
+    return float(np.mean(values)) if len(values) else float("nan")
+
+
+def train(
+    env: EnvBase,
+    actor: TensorDictModule,
+    critic: TensorDictModule,
+    stage: str,
+    trainable_params: Iterable[torch.nn.Parameter],
+    cfg: PPOConfig,
+    run_dir: str,
+    logger: RunLogger,
+    *,
+    resume: bool = True,
+) -> dict[str, Any]:
+    """Trains ``actor`` with PPO, checkpointing to and resuming from ``run_dir/checkpoint.pt``.
+
+    Args:
+        env: the batched env (``cfg.frames_per_batch`` must be a multiple of its batch size). It
+            stays open: the caller closes it.
+        actor: the pipeline with ``stage`` trained.
+        critic: the value network.
+        stage: the trained stage.
+        trainable_params: the parameters to optimise (the trained stage's); the critic's are added.
+        cfg: PPO settings.
+        run_dir: the run folder.
+        logger: where each batch's row goes (:func:`make_run_logger`).
+        resume: continue from the checkpoint in ``run_dir`` if there is one.
+
+    Returns:
+        ``frames``, ``batches``, ``resumed_from`` (frames, or None), ``frames_per_s`` (this
+        process's mean) and the ``checkpoint`` and ``csv`` paths.
+    """
+    n_sims = env.batch_size[0] if len(env.batch_size) else 1
+    if cfg.frames_per_batch % n_sims:
+        raise ConfigError(f"invalid config ppo.frames_per_batch: {cfg.frames_per_batch} is not a multiple of "
+                          f"the env's batch size {n_sims} (env.batch_size)")
+    os.makedirs(run_dir, exist_ok=True)
+    ckpt_path = os.path.join(run_dir, CHECKPOINT)
+    remove_stale_temporaries(run_dir, CHECKPOINT)
+
+    trainable = list(trainable_params)
+    params = trainable + list(critic.parameters())
+    loss_module, advantage = make_loss(actor, critic, stage, cfg)
+    optimizer = torch.optim.Adam([{"params": trainable}, {"params": list(critic.parameters())}], lr=cfg.lr, eps=1e-5)
+
+    frames, batches, elapsed, resumed_from, state = 0, 0, 0.0, None, None
+    if resume and os.path.exists(ckpt_path):
+        state = load_checkpoint(ckpt_path)
+        if state["stage"] != stage:
+            raise ValueError(f"{ckpt_path}: the checkpoint trained stage {state['stage']!r}, this run trains {stage!r}")
+        actor.load_state_dict(state["actor"])
+        critic.load_state_dict(state["critic"])
+        optimizer.load_state_dict(state["optimizer"])
+        set_rng_states(state["rng"], env)
+        frames, batches, elapsed = state["frames"], state["batches"], state["elapsed_s"]
+        resumed_from = frames
+    logger.start(resumed_from, state["logger"] if state else None)
+
+    def checkpoint() -> None:
+        save_checkpoint(ckpt_path, {
+            "format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION, "stage": stage,
+            "frames": frames, "batches": batches, "elapsed_s": elapsed,
+            "actor": actor.state_dict(), "critic": critic.state_dict(), "optimizer": optimizer.state_dict(),
+            "rng": get_rng_states(env), "logger": logger.state_dict(), "config": dataclasses.asdict(cfg),
+        })
+
+    remaining_batches = max(0, math.ceil((cfg.total_frames - frames) / cfg.frames_per_batch))
+    if remaining_batches == 0:
+        if state is None:
+            checkpoint()
+        return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": float("nan"),
+                "checkpoint": ckpt_path, "csv": logger.csv_path}
+
+    # The pipelines are feed-forward: they need none of the env transforms (InitTracker, primers)
+    # the collector would otherwise look for and warn about.
+    collector = Collector(env, actor, frames_per_batch=cfg.frames_per_batch,
+                          total_frames=remaining_batches * cfg.frames_per_batch, device="cpu", storing_device="cpu",
+                          auto_register_policy_transforms=False)
+    buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
+                                    sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
+    episodes = EpisodeTracker(n_sims)
+    info_names = list(env.observation_spec[INFO].keys()) if INFO in env.observation_spec.keys() else []
+    last_return = float("nan")
+    start_frames, t_process = frames, time.perf_counter()
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=cfg.total_frames, initial=frames, unit="frame", unit_scale=True, dynamic_ncols=True,
+               disable=not logger.cfg.progress_bar, mininterval=1.0)
+    try:
+        with warnings.catch_warnings():
+            # The trained stage is followed by its router, so tensordict treats the actor as a
+            # composite distribution, while the stage's log-prob is one tensor by design
+            # (unn_rl.keys); ClipPPOLoss then sums the per-key log-probs, which is what is meant.
+            warnings.filterwarnings("ignore", message="You are using a composite distribution")
+            t_batch = time.perf_counter()
+            for data in collector:
+                returns, lengths = episodes.update(data)
+                lr = cfg.lr * (1.0 - frames / cfg.total_frames) if cfg.anneal_lr else cfg.lr
+                for group in optimizer.param_groups:
+                    group["lr"] = lr
+                figures = collections.defaultdict(list)
+                for _ in range(cfg.epochs):
+                    with torch.no_grad():
+                        data = advantage(data)  # recomputed each epoch, as the critic moves
+                    buffer.extend(data.reshape(-1))
+                    for minibatch in buffer:
+                        losses = loss_module(minibatch)
+                        total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+                        optimizer.zero_grad(set_to_none=True)
+                        total.backward()
+                        grad_norm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+                        optimizer.step()
+                        for name in LOSS_FIGURES:
+                            if name in losses.keys():
+                                figures[name].append(losses[name].detach().mean().item())
+                        figures["grad_norm"].append(grad_norm.item())
+                collector.update_policy_weights_()
+
+                frames += data.numel()
+                batches += 1
+                now = time.perf_counter()
+                elapsed += now - t_batch
+                if returns:
+                    last_return = _mean(returns)
+                row = {
+                    "batch": batches, "frames": frames, "time_s": round(elapsed, 3),
+                    "frames_per_s": round(data.numel() / (now - t_batch), 2),
+                    "episode_return": _mean(returns), "episode_length": _mean(lengths), "episodes": len(returns),
+                    "lr": lr,
+                    **{f"info/{name}": data["next", INFO, name].float().mean().item() for name in info_names},
+                    **{f"loss/{name}": _mean(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
+                }
+                logger.log(row)
+                if batches % cfg.checkpoint_every == 0 or frames >= cfg.total_frames:
+                    checkpoint()
+                bar.update(data.numel())
+                bar.set_postfix(fps=f"{row['frames_per_s']:.0f}", ret=f"{last_return:.3g}", refresh=False)
+                t_batch = time.perf_counter()
+    finally:
+        bar.close()
+        collector.shutdown(close_env=False)
+    process_fps = (frames - start_frames) / max(time.perf_counter() - t_process, 1e-9)
+    return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": process_fps,
+            "checkpoint": ckpt_path, "csv": logger.csv_path}
