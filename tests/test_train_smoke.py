@@ -138,3 +138,93 @@ def test_wrong_config_fails_before_any_work(tmp_path, override, named):
     assert result.returncode != 0
     assert named in result.stderr
     assert not (run_dir / "checkpoint.pt").exists() and not (run_dir / "progress.csv").exists()
+
+
+def _check_run_files(run_dir, trained=True, zero_shot=False):
+    if trained:
+        assert (run_dir / "checkpoint.pt").exists()
+        assert len(_rows(run_dir / "progress.csv")) >= 1
+        with open(run_dir / "learning_curve.png", "rb") as f:
+            assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    for name in ("eval.json",) + (("eval_zero_shot.json",) if zero_shot else ()):
+        with open(run_dir / name) as f:
+            assert json.load(f)["episodes"] == 4
+
+
+@pytest.fixture(scope="module")
+def tennis_runs(tmp_path_factory):
+    """One tiny run of each mode on Tennis, chained as the paper's workflow chains them."""
+    root = tmp_path_factory.mktemp("modes")
+    tennis = ["task=tennis", "logger=csv", f"ppo.total_frames={2 * FRAMES_PER_BATCH}"]
+
+    def run(name, *overrides):
+        result = _run(root, root / name, *TINY_TENNIS, *overrides)
+        assert result.returncode == 0, f"{name}: {result.stderr[-3000:]}"
+        return root / name
+
+    runs = {}
+    for robot in ("kuka", "generic3"):  # robot modules first (the primitive), as the workflow goes
+        runs[f"primitive_{robot}"] = run(f"primitive_{robot}", "mode=primitive", f"robot={robot}", "logger=csv",
+                                         f"ppo.total_frames={2 * FRAMES_PER_BATCH}")
+    modules = str(root / "modules")
+    os.makedirs(modules)
+    for robot in ("kuka", "generic3"):
+        os.link(runs[f"primitive_{robot}"] / "modules" / f"{robot}_output.unnmod",
+                os.path.join(modules, f"{robot}_output.unnmod"))
+    runs["unn"] = run("unn", *tennis, "mode=unn", "robot=kuka", f"mode.output_modules={modules}")
+    runs["hcl"] = run("hcl", *tennis, "mode=hcl")
+    runs["ppo"] = run("ppo", *tennis, "mode=ppo", "robot=kuka")
+    task_module = runs["unn"] / "modules" / "tennis_task.unnmod"
+    runs["unn_transfer"] = run("unn_transfer", *tennis, "mode=unn_transfer", "robot=generic3",
+                               f"mode.task_module={task_module}", f"mode.output_modules={modules}",
+                               "mode.finetune_fraction=0.5")
+    runs["unn_transfer_zero"] = run("unn_transfer_zero", *tennis, "mode=unn_transfer", "robot=generic3",
+                                    f"mode.task_module={task_module}", "mode.output_modules=analytic")
+    runs["ppo_transfer"] = run("ppo_transfer", *tennis, "mode=ppo_transfer", "robot=generic3",
+                               f"mode.vanilla_module={runs['ppo'] / 'modules' / 'tennis_vanilla.unnmod'}")
+    for name in ("recovery_classic", "recovery_residual"):
+        runs[name] = run(name, *tennis, f"mode={name}", "robot=generic3", f"mode.task_module={task_module}")
+    return runs
+
+
+TINY_TENNIS = ["task.time_limit=10"]
+
+
+@pytest.mark.parametrize("name", ["unn", "hcl", "ppo", "unn_transfer", "ppo_transfer", "recovery_classic",
+                                  "recovery_residual"])
+def test_tennis_mode_writes_its_files(tennis_runs, name):
+    zero_shot = name in ("unn_transfer", "ppo_transfer")
+    _check_run_files(tennis_runs[name], zero_shot=zero_shot)
+
+
+def test_modes_store_what_they_trained(tennis_runs):
+    assert read_module(tennis_runs["unn"] / "modules" / "tennis_task.unnmod").contract.stage == "task"
+    assert read_module(tennis_runs["hcl"] / "modules" / "tennis_task.unnmod").contract.owner == "tennis"
+    assert read_module(tennis_runs["ppo"] / "modules" / "tennis_vanilla.unnmod").contract.stage == "vanilla"
+    for name in ("unn_transfer", "recovery_classic", "recovery_residual"):
+        stored = read_module(tennis_runs[name] / "modules" / "generic3_output.unnmod")
+        assert stored.contract.owner == "generic3" and stored.contract.stage == "output"
+
+
+def test_zero_shot_transfer_trains_nothing(tennis_runs):
+    run_dir = tennis_runs["unn_transfer_zero"]
+    _check_run_files(run_dir, trained=False, zero_shot=True)
+    assert not (run_dir / "checkpoint.pt").exists()
+
+
+def test_residual_recovery_logs_the_residual_reward(tennis_runs):
+    rows = _rows(tennis_runs["recovery_residual"] / "progress.csv")
+    returns = [float(r["episode_return"]) for r in rows if r["episode_return"] not in ("", "nan")]
+    # Eq. 15 lies in (0, 1] per step, while a 10-step Tennis episode returns whole bounces.
+    assert returns and all(0 < r <= 10 for r in returns)
+
+
+@pytest.mark.parametrize("override, named", [
+    ("mode=unn_transfer", "mode.task_module"),
+    ("mode=ppo robot=leg_type1", "is a leg"),
+    ("mode=ppo_transfer", "mode.vanilla_module"),
+    ("task=nope", "task"),
+])
+def test_wrong_mode_settings_fail_clearly(tmp_path, override, named):
+    result = _run(tmp_path, tmp_path / "run", "task=tennis", *override.split(), timeout=60)
+    assert result.returncode != 0 and named in result.stderr, result.stderr[-2000:]

@@ -157,3 +157,42 @@ def load_section(name: str, node: Any, schema: type[T]) -> T:
     except _FieldError as exc:
         key = ".".join(part for part in (name, exc.field) if part)
         raise ConfigError(f"invalid config {key}: {exc.text}") from None
+
+
+@dataclasses.dataclass
+class EnvConfig:
+    """The ``env`` section: arguments of UNNEnv."""
+
+    batch_size: int = 64
+    substeps: int = 4
+    nthread: int = 2
+    seed: int = 0
+
+    def __post_init__(self):
+        for name in ("batch_size", "substeps", "nthread"):
+            check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+
+
+@dataclasses.dataclass
+class EvalConfig:
+    """The ``eval`` section."""
+
+    episodes: int = 100
+    batch_size: int = 64
+    seed: int = 1000
+
+    def __post_init__(self):
+        for name in ("episodes", "batch_size"):
+            check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+
+
+@dataclasses.dataclass
+class RunConfig:
+    """The top-level scalars."""
+
+    torch_threads: int = 1
+    resume: bool = True
+    run_dir: str = "outputs/run"
+
+    def __post_init__(self):
+        check_field(self.torch_threads >= 1, "torch_threads", f"must be >= 1, got {self.torch_threads}")

@@ -43,6 +43,9 @@ SCALE = "scale"
 REWARD = ("next", "reward")
 DONE, TERMINATED, TRUNCATED = "done", "terminated", "truncated"
 
+# Robot modules are stored for this stand-in limb name, so they load onto any limb of any task.
+ANY_LIMB = "limb"
+
 # Stages, used as the first element of a stage's sample key.
 INPUT_STAGE, TASK_STAGE, OUTPUT_STAGE, VANILLA_STAGE = "input", "task", "output", "vanilla"
 

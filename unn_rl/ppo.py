@@ -23,7 +23,7 @@ import math
 import os
 import time
 import warnings
-from typing import Any, Iterable, Sequence
+from typing import Any, Callable, Iterable, Sequence
 
 import numpy as np
 import torch
@@ -142,6 +142,7 @@ def train(
     logger: RunLogger,
     *,
     resume: bool = True,
+    batch_transform: Callable[[TensorDictBase], TensorDictBase] | None = None,
 ) -> dict[str, Any]:
     """Trains ``actor`` with PPO, checkpointing to and resuming from ``run_dir/checkpoint.pt``.
 
@@ -156,6 +157,8 @@ def train(
         run_dir: the run folder.
         logger: where each batch's row goes (:func:`make_run_logger`).
         resume: continue from the checkpoint in ``run_dir`` if there is one.
+        batch_transform: applied to each collected batch before anything else (e.g. a reward
+            that replaces the env's, as residual recovery's).
 
     Returns:
         ``frames``, ``batches``, ``resumed_from`` (frames, or None), ``frames_per_s`` (this
@@ -226,6 +229,8 @@ def train(
             warnings.filterwarnings("ignore", message="You are using a composite distribution")
             t_batch = time.perf_counter()
             for data in collector:
+                if batch_transform is not None:
+                    data = batch_transform(data)
                 returns, lengths = episodes.update(data)
                 lr = cfg.lr * (1.0 - frames / cfg.total_frames) if cfg.anneal_lr else cfg.lr
                 for group in optimizer.param_groups:

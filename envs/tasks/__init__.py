@@ -1,1 +1,8 @@
-"""Tasks: arenas, episode starts, task observations, rewards and terminations."""
+"""Tasks: arenas, episode starts, task observations, rewards and terminations.
+
+:data:`TASKS` maps each task's config name (``conf/task/<name>.yaml``) to its class.
+"""
+from unn_rl.envs.tasks.reacher import Reacher
+from unn_rl.envs.tasks.tennis import Tennis
+
+TASKS = {task.name: task for task in (Reacher, Tennis)}

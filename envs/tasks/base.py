@@ -37,6 +37,8 @@ class Task(abc.ABC):
     name: str = "task"
     #: limb name -> robot kinds that fit there.
     limb_kinds: Mapping[str, tuple[str, ...]] = {}
+    #: the limbs a config fills when it names no limbs of its own.
+    default_limbs: tuple[str, ...] = ()
     #: size of the task observation s^T.
     task_obs_dim: int = 0
 

@@ -14,12 +14,15 @@ pose.
 
 Reward terms (averaged over limbs):
     ``ik_match``: Eq. 6 made bounded, ``1 / (1 + ||q - q_r|| / ik_scale)`` in (0, 1];
-    ``reach``: ``exp(-||target - effector|| / reach_scale)``, a plain distance shaping term.
+    ``reach``: ``exp(-||target - effector|| / reach_scale)``, a plain distance shaping term;
+    ``orient``: ``exp(-angle(target, effector) / orient_scale)``, its orientation twin.
 Metrics (averaged over limbs): ``position_error`` (m) and ``orientation_error`` (degrees).
 """
 from __future__ import annotations
 
 from typing import Mapping, Sequence
+
+import copy
 
 import mujoco
 import numpy as np
@@ -39,7 +42,8 @@ class _LimbTarget:
     """One limb's chain, limits, posture and current target."""
 
     def __init__(self, limb, model, batch_size: int, posture: np.ndarray):
-        self.limb, self.chain = limb, limb.chain.double()
+        # A float64 copy: the env's own chain also serves the float32 input module.
+        self.limb, self.chain = limb, copy.deepcopy(limb.chain).double()
         joint_ids = [model.joint(n).id for n in limb.chain.joint_names]
         self.lower = torch.tensor(model.jnt_range[joint_ids, 0])
         self.upper = torch.tensor(model.jnt_range[joint_ids, 1])
@@ -76,10 +80,12 @@ class Reacher(Task):
         random_start: probability of starting from random joint positions instead of home.
         ik_scale: joint-space distance (rad) at which ``ik_match`` is one half.
         reach_scale: distance (m) at which ``reach`` falls to 1/e.
+        orient_scale: angle (rad) at which ``orient`` falls to 1/e.
         spacing: distance (m) between the bases of consecutive limbs along y.
     """
 
     name = "reacher"
+    default_limbs = (LIMB,)
 
     def __init__(
         self,
@@ -92,6 +98,7 @@ class Reacher(Task):
         random_start: float = 0.5,
         ik_scale: float = 0.5,
         reach_scale: float = 0.1,
+        orient_scale: float = 0.3,
         spacing: float = 1.0,
     ):
         self.limb_kinds = {name: ("arm", "leg") for name in robots}
@@ -110,10 +117,11 @@ class Reacher(Task):
             self.postures[name] = value
         self.target_range, self.min_target_height = target_range, min_target_height
         self.random_start, self.ik_scale, self.reach_scale, self.spacing = random_start, ik_scale, reach_scale, spacing
+        self.orient_scale = orient_scale
 
     @classmethod
     def reward_terms_names(cls) -> tuple[str, ...]:
-        return ("ik_match", "reach")
+        return ("ik_match", "reach", "orient")
 
     @classmethod
     def metric_names(cls) -> tuple[str, ...]:
@@ -177,12 +185,13 @@ class Reacher(Task):
         return torch.stack(position, -1), torch.stack(orientation, -1)
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
-        position, _ = self._errors(physics)
+        position, orientation = self._errors(physics)
         match = torch.stack([
             1.0 / (1.0 + (torch.from_numpy(physics.qpos[:, t.limb.qpos_indices]) - t.reference).norm(dim=-1) / self.ik_scale)
             for t in self.targets
         ], -1)
-        return {"ik_match": match.mean(-1), "reach": torch.exp(-position / self.reach_scale).mean(-1)}
+        return {"ik_match": match.mean(-1), "reach": torch.exp(-position / self.reach_scale).mean(-1),
+                "orient": torch.exp(-orientation / self.orient_scale).mean(-1)}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         position, orientation = self._errors(physics)

@@ -20,6 +20,7 @@ Metrics: ``bounces`` and ``paddle_hits``.
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
 from typing import Mapping, Sequence
 
@@ -61,6 +62,7 @@ class Tennis(Task):
 
     name = "tennis"
     limb_kinds = {LIMB: ("arm", "virtual")}
+    default_limbs = (LIMB,)
     task_obs_dim = 6
 
     def __init__(
@@ -133,7 +135,7 @@ class Tennis(Task):
         self._ball_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 3)
         self._wall_sensor = model.sensor_adr[model.sensor("ball_wall").id]
         self._paddle_sensor = model.sensor_adr[model.sensor("ball_paddle").id]
-        self.chain = limbs[0].chain.double()
+        self.chain = copy.deepcopy(limbs[0].chain).double()  # float64 copy; the env keeps its float32 one
         self.armed = np.zeros(batch_size, dtype=bool)  # the paddle touched the ball since the last wall contact
         self._in_wall_contact = np.zeros(batch_size, dtype=bool)
         self._in_paddle_contact = np.zeros(batch_size, dtype=bool)

@@ -1,0 +1,117 @@
+"""From a composed Hydra config to checked settings, the task and its env.
+
+Everything is checked before any work: unknown sections, every section's keys and values (their
+dataclasses in :mod:`unn_rl.config` and :mod:`unn_rl.modes`), the task's own arguments and the
+robots' fit to the task's limbs. A problem raises :class:`~unn_rl.config.ConfigError` naming it.
+
+Robots: ``robot`` is put on every limb of the task; ``limbs.<limb>`` (e.g.
+``+robot@limbs.right=berkeley_blue``) overrides it for one limb; ``mode=hcl`` puts its virtual
+robot (``mode.robot``) on every limb.
+"""
+from __future__ import annotations
+
+import dataclasses
+import inspect
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from unn_rl.config import ConfigError, EnvConfig, EvalConfig, LoggerConfig, PPOConfig, RunConfig, load_section
+from unn_rl.envs.robot_config import RobotConfig, RobotConfigError, load_robot_config, parse_robot_config
+from unn_rl.envs.tasks import TASKS
+from unn_rl.envs.tasks.base import Task, TaskInterfaceError
+from unn_rl.envs.unn_env import UNNEnv
+from unn_rl.modes import MODES, HCLMode
+
+SECTIONS = {"task", "robot", "limbs", "mode", "logger", "ppo", "env", "eval",
+            *(f.name for f in dataclasses.fields(RunConfig))}
+
+
+@dataclasses.dataclass
+class Settings:
+    """The checked config."""
+
+    run: RunConfig
+    ppo: PPOConfig
+    env: EnvConfig
+    eval: EvalConfig
+    logger: LoggerConfig
+    mode: Any
+    task_class: type[Task]
+    task_kwargs: dict[str, Any]
+    robots: dict[str, RobotConfig]
+
+    @property
+    def robot_names(self) -> str:
+        """The robots, limb by limb, for names and titles (``kuka`` or ``kuka-berkeley_blue``)."""
+        return "-".join(config.name for config in self.robots.values())
+
+
+def _parse_robot(node: DictConfig, where: str) -> RobotConfig:
+    try:
+        return parse_robot_config(OmegaConf.to_container(node, resolve=True), source=f"config {where}")
+    except RobotConfigError as exc:  # names the field: "config robot: reach: ..."
+        raise ConfigError(f"invalid {exc}") from None
+
+
+def check_config(cfg: DictConfig) -> Settings:
+    """Checks every section; raises ConfigError naming the first wrong key or value."""
+    unknown = sorted(set(cfg.keys()) - SECTIONS)
+    if unknown:
+        raise ConfigError(f"invalid config: unknown top-level key(s) {unknown}; known: {sorted(SECTIONS)}")
+    mode_name = cfg.mode.get("name") if isinstance(cfg.mode, DictConfig) else None
+    if mode_name not in MODES:
+        raise ConfigError(f"invalid config mode.name: {mode_name!r}, modes are {sorted(MODES)}")
+    task_kwargs = OmegaConf.to_container(cfg.task, resolve=True)
+    task_name = task_kwargs.pop("name", None)
+    if task_name not in TASKS:
+        raise ConfigError(f"invalid config task.name: {task_name!r}, tasks are {sorted(TASKS)}")
+    task_class = TASKS[task_name]
+    arguments = [p for p in inspect.signature(task_class.__init__).parameters if p not in ("self", "robots")]
+    for key in task_kwargs:
+        if key not in arguments:
+            raise ConfigError(f"invalid config task.{key}: not an argument of {task_class.__name__} ({arguments})")
+    limbs = dict(cfg.get("limbs") or {})
+    unknown_limbs = sorted(set(limbs) - set(task_class.default_limbs))
+    if unknown_limbs and task_class.default_limbs:
+        raise ConfigError(f"invalid config limbs.{unknown_limbs[0]}: task {task_name!r} has limbs "
+                          f"{list(task_class.default_limbs)}")
+    robots = {limb: _parse_robot(limbs[limb], f"limbs.{limb}") if limb in limbs else _parse_robot(cfg.robot, "robot")
+              for limb in task_class.default_limbs}
+    mode = load_section("mode", cfg.mode, MODES[mode_name])
+    if isinstance(mode, HCLMode):
+        try:
+            robots = {limb: load_robot_config(mode.robot) for limb in robots}
+        except RobotConfigError as exc:
+            raise ConfigError(f"invalid config mode.robot: {exc}") from None
+    top = {k: cfg[k] for k in (f.name for f in dataclasses.fields(RunConfig)) if k in cfg}
+    settings = Settings(
+        run=load_section("", top, RunConfig), ppo=load_section("ppo", cfg.get("ppo"), PPOConfig),
+        env=load_section("env", cfg.get("env"), EnvConfig), eval=load_section("eval", cfg.get("eval"), EvalConfig),
+        logger=load_section("logger", cfg.get("logger"), LoggerConfig),
+        mode=mode, task_class=task_class, task_kwargs=task_kwargs,
+        robots=robots,
+    )
+    if settings.ppo.frames_per_batch % settings.env.batch_size:
+        raise ConfigError(f"invalid config ppo.frames_per_batch: {settings.ppo.frames_per_batch} is not a multiple "
+                          f"of env.batch_size {settings.env.batch_size}")
+    if mode_name == "primitive" and task_name != "reacher":
+        raise ConfigError(f"invalid config task.name: mode primitive trains on the reacher task, not {task_name!r}")
+    make_task(settings)  # the task checks its own arguments and the robots' fit
+    return settings
+
+
+def make_task(settings: Settings) -> Task:
+    """The task with the configured robot on each of its limbs."""
+    try:
+        return settings.task_class(dict(settings.robots), **settings.task_kwargs)
+    except TaskInterfaceError as exc:
+        raise ConfigError(f"invalid config robot: {exc}") from None
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"invalid config task: {exc}") from None
+
+
+def make_env(settings: Settings, batch_size: int, seed: int) -> UNNEnv:
+    """A batched env of the configured task."""
+    env = settings.env
+    return UNNEnv(make_task(settings), batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed)

@@ -1,0 +1,370 @@
+"""The training modes of the paper, each a config under ``conf/mode/`` and a policy built here.
+
+=====================  =========================================================  ===============
+mode                   what is trained                                            robot modules
+=====================  =========================================================  ===============
+``primitive``          a robot's output module, on the Reacher, under the         fresh, trained
+                       transparent task module (paper 3.2)
+``ppo``                the vanilla baseline, whole (3 x 128, tanh)                none
+``ppo_transfer``       a trained baseline on a new robot: hidden layers frozen,   none
+                       input and output layers re-learned
+``unn``                a task module, with a robot's frozen modules               pretrained / analytic
+``hcl``                a task module on the HCL virtual robot                     identities
+``unn_transfer``       nothing at first (zero-shot evaluation), then optionally   pretrained / analytic
+                       the robot modules for a fraction of the original budget,
+                       the task module frozen
+``recovery_classic``   a new robot's output module against a frozen task module,  fresh, trained
+                       with the task reward
+``recovery_residual``  the same, with the residual reward of Eq. 15               fresh, trained
+=====================  =========================================================  ===============
+
+Robot modules stored by a run, and the pretrained ones under ``modules/pretrained/``, are named
+``<robot>_output.unnmod`` and written with their limb as :data:`unn_rl.keys.ANY_LIMB`, so they
+load on any limb of any task. Task modules are ``<task>_task.unnmod``; baselines
+``<task>_vanilla.unnmod``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from typing import Callable, Optional
+
+import torch
+from tensordict import TensorDictBase
+
+from unn_rl import keys
+from unn_rl.config import check_field
+from unn_rl.contract import StageContract
+from unn_rl.envs.unn_env import UNNEnv
+from unn_rl.modules.analytic_output import make_analytic_output_module
+from unn_rl.modules.networks import GaussianMLP, build_network
+from unn_rl.modules.output_module import output_contract
+from unn_rl.modules.task_module import make_task_network, task_contract
+from unn_rl.modules.transparent import make_transparent_task_module
+from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
+from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline
+from unn_rl.recovery import make_residual_reward
+from unn_rl.store import PRETRAINED_DIR, load_module, read_module
+
+OUTPUT_SOURCES = ("pretrained", "analytic")
+
+
+@dataclasses.dataclass
+class PrimitiveMode:
+    """``mode=primitive``: Reacher, transparent task module, the output stage trained and stored.
+
+    Attributes:
+        linear_gain: the transparent task module's gain on position error, 1/s.
+        angular_gain: its gain on orientation error, 1/s.
+        tracking_weight: weight of the command-tracking term (Eq. 15 against the transparent
+            module's commands) added to the Reacher's reward; 0 trains on Eq. 6 alone.
+        alpha: Eq. 15's normalisation, 1/m.
+        angular_weight: metres per radian in Eq. 15's pose distance.
+    """
+
+    name: str = "primitive"
+    linear_gain: float = 3.0
+    angular_gain: float = 3.0
+    tracking_weight: float = 1.0
+    alpha: float = 50.0
+    angular_weight: float = 0.25
+
+    def __post_init__(self):
+        for name in ("linear_gain", "angular_gain", "alpha"):
+            check_field(getattr(self, name) > 0, name, f"must be > 0, got {getattr(self, name)}")
+        for name in ("tracking_weight", "angular_weight"):
+            check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
+
+
+@dataclasses.dataclass
+class VanillaMode:
+    """``mode=ppo``: the vanilla PPO baseline, trained whole."""
+
+    name: str = "ppo"
+
+
+def _check_source(source: str) -> None:
+    check_field(source in OUTPUT_SOURCES or os.path.isdir(source), "output_modules",
+                f"must be one of {list(OUTPUT_SOURCES)} or a folder of stored modules, got {source!r}")
+
+
+def _check_file(path: Optional[str], field: str) -> None:
+    check_field(bool(path), field, "is required: the path of a stored module (.unnmod)")
+    check_field(os.path.isfile(path), field, f"no such file {path!r}")
+
+
+def _check_fraction(fraction: float, original_frames: int) -> None:
+    check_field(0 <= fraction <= 10, "finetune_fraction", f"must be in [0, 10], got {fraction}")
+    check_field(original_frames >= 1, "original_frames", f"must be >= 1, got {original_frames}")
+
+
+@dataclasses.dataclass
+class UNNMode:
+    """``mode=unn``: a fresh task module trained with the robot's frozen modules.
+
+    Attributes:
+        output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
+            squares) or a folder holding ``<robot>_output.unnmod``.
+    """
+
+    name: str = "unn"
+    output_modules: str = "pretrained"
+
+    def __post_init__(self):
+        _check_source(self.output_modules)
+
+
+@dataclasses.dataclass
+class HCLMode:
+    """``mode=hcl``: a fresh task module trained on the HCL virtual robot (identity robot modules).
+
+    Attributes:
+        robot: the virtual robot's config, put on every limb of the task.
+    """
+
+    name: str = "hcl"
+    robot: str = "hcl"
+
+
+@dataclasses.dataclass
+class UNNTransferMode:
+    """``mode=unn_transfer``: a trained task module on another robot's modules.
+
+    Attributes:
+        task_module: the stored task module.
+        output_modules: where the new robot's modules come from (see :class:`UNNMode`).
+        finetune_fraction: fine-tune the robot modules for this fraction of ``original_frames``
+            (0: zero-shot only).
+        original_frames: the original run's training budget.
+    """
+
+    name: str = "unn_transfer"
+    task_module: Optional[str] = None
+    output_modules: str = "pretrained"
+    finetune_fraction: float = 0.0
+    original_frames: int = 1_000_000
+
+    def __post_init__(self):
+        _check_file(self.task_module, "task_module")
+        _check_source(self.output_modules)
+        _check_fraction(self.finetune_fraction, self.original_frames)
+        check_field(self.finetune_fraction == 0 or self.output_modules != "analytic", "finetune_fraction",
+                    "the analytic output module has nothing to fine-tune; use pretrained modules or fraction 0")
+
+
+@dataclasses.dataclass
+class PPOTransferMode:
+    """``mode=ppo_transfer``: a trained baseline on a new robot, hidden layers frozen.
+
+    Attributes:
+        vanilla_module: the stored baseline network.
+        finetune_fraction: train its new input and output layers for this fraction of
+            ``original_frames`` (0: the transferred hidden layers with untrained new layers).
+        original_frames: the original run's training budget.
+    """
+
+    name: str = "ppo_transfer"
+    vanilla_module: Optional[str] = None
+    finetune_fraction: float = 1.0
+    original_frames: int = 1_000_000
+
+    def __post_init__(self):
+        _check_file(self.vanilla_module, "vanilla_module")
+        _check_fraction(self.finetune_fraction, self.original_frames)
+
+
+@dataclasses.dataclass
+class RecoveryMode:
+    """``mode=recovery_classic`` / ``recovery_residual``: a new robot's modules against a frozen task module.
+
+    Attributes:
+        task_module: the stored (original) task module.
+        alpha: Eq. 15's normalisation, 1/m (residual only).
+        angular_weight: metres per radian of orientation error in Eq. 15's pose distance.
+    """
+
+    name: str = "recovery_classic"
+    task_module: Optional[str] = None
+    alpha: float = 50.0
+    angular_weight: float = 0.1
+
+    def __post_init__(self):
+        check_field(self.name in ("recovery_classic", "recovery_residual"), "name",
+                    f"must be recovery_classic or recovery_residual, got {self.name!r}")
+        _check_file(self.task_module, "task_module")
+        check_field(self.alpha > 0, "alpha", f"must be > 0, got {self.alpha}")
+        check_field(self.angular_weight >= 0, "angular_weight", f"must be >= 0, got {self.angular_weight}")
+
+
+MODES = {
+    "primitive": PrimitiveMode, "ppo": VanillaMode, "ppo_transfer": PPOTransferMode, "unn": UNNMode,
+    "hcl": HCLMode, "unn_transfer": UNNTransferMode, "recovery_classic": RecoveryMode,
+    "recovery_residual": RecoveryMode,
+}
+
+
+@dataclasses.dataclass
+class StoredStage:
+    """A network a run stores at its end: file name, network and contract."""
+
+    filename: str
+    network: torch.nn.Module
+    contract: StageContract
+    owner_kind: str
+
+
+@dataclasses.dataclass
+class ModePolicy:
+    """What a mode runs and trains.
+
+    Attributes:
+        actor: the pipeline (trained stage sampled).
+        stage: the trained stage.
+        trainable: the parameters to optimise.
+        stored: what to store at the end of the run.
+        train_frames: the training budget when the mode sets it (transfer fractions), else None.
+        zero_shot: evaluate before any training (transfer modes).
+        batch_transform: applied to each collected batch before PPO (the residual reward).
+    """
+
+    actor: torch.nn.Module
+    stage: str
+    trainable: list[torch.nn.Parameter]
+    stored: list[StoredStage]
+    train_frames: Optional[int] = None
+    zero_shot: bool = False
+    batch_transform: Optional[Callable[[TensorDictBase], TensorDictBase]] = None
+
+
+def robot_output_contract(limb, robot: str, control_rate: float) -> StageContract:
+    """The store's contract of a robot's output module (limb-independent)."""
+    return output_contract(keys.ANY_LIMB, robot, limb.nq, limb.nv, limb.action_dim, control_rate)
+
+
+def task_module_contract(env: UNNEnv) -> StageContract:
+    """The contract a task module must have to run on this env."""
+    return task_contract([limb.name for limb in env.limbs], env.task.name, env.task.task_obs_dim, env.control_rate)
+
+
+def vanilla_contract(env: UNNEnv) -> StageContract:
+    """The contract of a vanilla baseline network on this env."""
+    names = [limb.name for limb in env.limbs]
+    return StageContract(
+        stage=keys.VANILLA_STAGE, owner=env.task.name,
+        in_keys=tuple((k, tuple(env.observation_spec[k].shape[-1:])) for k in vanilla_in_keys(names)),
+        out_keys=tuple((keys.action(limb.name), (limb.action_dim,)) for limb in env.limbs),
+        control_rate=env.control_rate,
+    )
+
+
+def _output_network(env: UNNEnv, limb, source: str):
+    """A limb's output module from ``source``: a stored network, the analytic module or the HCL identity."""
+    if limb.is_virtual:
+        return None  # make_limb_modules gives the HCL identity
+    robot = limb.robot.config
+    if source == "analytic":
+        return make_analytic_output_module(limb.chain, robot, limb.name)
+    folder = PRETRAINED_DIR if source == "pretrained" else source
+    path = os.path.join(folder, f"{robot.name}_output.unnmod")
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"no stored output module for robot {robot.name!r}: {path} is missing; train one "
+                                f"with `python train.py mode=primitive robot={robot.name}`, or use "
+                                f"mode.output_modules=analytic")
+    return load_module(path, robot_output_contract(limb, robot.name, env.control_rate))
+
+
+def _stored_outputs(env: UNNEnv, limbs) -> list[StoredStage]:
+    return [StoredStage(f"{limb.robot.config.name}_output.unnmod", module.output,
+                        robot_output_contract(limb, limb.robot.config.name, env.control_rate), "robot")
+            for limb, module in zip(env.limbs, limbs) if isinstance(module.output, GaussianMLP)]
+
+
+def _frames(fraction: float, original: int, frames_per_batch: int) -> int:
+    return frames_per_batch * math.ceil(fraction * original / frames_per_batch) if fraction > 0 else 0
+
+
+def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
+    """The actor and what a mode trains and stores, over the env's limbs.
+
+    Args:
+        mode: one of the mode dataclasses of :data:`MODES`.
+        env: the env the mode runs on.
+        frames_per_batch: PPO's batch, to round a transfer's budget to whole batches.
+    """
+    task_file = f"{env.task.name}_task.unnmod"
+    if isinstance(mode, PrimitiveMode):
+        limbs = [make_limb_modules(limb) for limb in env.limbs]
+        (limb,) = limbs
+        task = make_transparent_task_module(limb.limb, mode.linear_gain, mode.angular_gain)
+        tracking = mode.tracking_weight > 0
+        actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=tracking)
+        transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
+                                          env_reward_weight=1.0) if tracking else None)
+        return ModePolicy(actor, keys.OUTPUT_STAGE, list(limb.output.parameters()), _stored_outputs(env, limbs),
+                          batch_transform=transform)
+
+    if isinstance(mode, (VanillaMode, PPOTransferMode)):
+        network = make_vanilla_network([(limb.nq, limb.nv) for limb in env.limbs], env.task.task_obs_dim,
+                                       sum(limb.action_dim for limb in env.limbs))
+        actor = make_vanilla_pipeline(env.limbs, network, trained=True)
+        trainable = list(network.parameters())
+        train_frames = None
+        if isinstance(mode, PPOTransferMode):  # after the pipeline, which turns every gradient on
+            trainable = _transfer_hidden_layers(read_module(mode.vanilla_module), network)
+            train_frames = _frames(mode.finetune_fraction, mode.original_frames, frames_per_batch)
+        stored = [StoredStage(f"{env.task.name}_vanilla.unnmod", network, vanilla_contract(env), "task")]
+        return ModePolicy(actor, keys.VANILLA_STAGE, trainable, stored, train_frames=train_frames,
+                          zero_shot=isinstance(mode, PPOTransferMode))
+
+    if isinstance(mode, (UNNMode, HCLMode)):
+        if isinstance(mode, HCLMode) != all(limb.is_virtual for limb in env.limbs):
+            raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
+                             f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
+        source = getattr(mode, "output_modules", "pretrained")
+        limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
+        task = make_task_network(len(limbs), env.task.task_obs_dim)
+        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE)
+        stored = [StoredStage(task_file, task, task_module_contract(env), "task")]
+        return ModePolicy(actor, keys.TASK_STAGE, list(task.parameters()), stored)
+
+    task = load_module(mode.task_module, task_module_contract(env))
+    if isinstance(mode, UNNTransferMode):
+        limbs = [make_limb_modules(limb, _output_network(env, limb, mode.output_modules)) for limb in env.limbs]
+        trained = keys.OUTPUT_STAGE if mode.finetune_fraction > 0 else None
+        if trained and any(limb.is_virtual for limb in env.limbs):
+            raise ValueError("the HCL virtual robot's identity modules have nothing to fine-tune; use fraction 0")
+        actor = make_unn_pipeline(limbs, task, trained=trained)
+        trainable = [p for m in limbs if isinstance(m.output, GaussianMLP) for p in m.output.parameters()]
+        return ModePolicy(actor, trained or keys.OUTPUT_STAGE, trainable if trained else [],
+                          _stored_outputs(env, limbs) if trained else [],
+                          train_frames=_frames(mode.finetune_fraction, mode.original_frames, frames_per_batch),
+                          zero_shot=True)
+
+    limbs = [make_limb_modules(limb) for limb in env.limbs]  # recovery: fresh robot modules
+    residual = mode.name == "recovery_residual"
+    actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=residual)
+    trainable = [p for m in limbs for p in m.output.parameters()]
+    transform = make_residual_reward(env, mode.alpha, mode.angular_weight) if residual else None
+    return ModePolicy(actor, keys.OUTPUT_STAGE, trainable, _stored_outputs(env, limbs), batch_transform=transform)
+
+
+def _transfer_hidden_layers(stored, network: GaussianMLP) -> list[torch.nn.Parameter]:
+    """Copies a stored baseline's hidden layers into ``network`` and freezes them (PPO transfer).
+
+    Returns:
+        The parameters left to train: the input and output layers and the log-std.
+    """
+    if stored.contract.stage != keys.VANILLA_STAGE:
+        raise ValueError(f"{stored.path}: is a {stored.contract.stage!r} module, ppo_transfer needs a vanilla one")
+    old = build_network(stored.architecture)
+    old.load_state_dict(stored.state_dict)
+    linear_old = [m for m in old.mlp if isinstance(m, torch.nn.Linear)]
+    linear_new = [m for m in network.mlp if isinstance(m, torch.nn.Linear)]
+    if [m.weight.shape for m in linear_old[1:-1]] != [m.weight.shape for m in linear_new[1:-1]]:
+        raise ValueError(f"{stored.path}: hidden layers {[tuple(m.weight.shape) for m in linear_old[1:-1]]} do not "
+                         f"fit the new network's {[tuple(m.weight.shape) for m in linear_new[1:-1]]}")
+    for src, dst in zip(linear_old[1:-1], linear_new[1:-1]):
+        dst.load_state_dict(src.state_dict())
+        dst.requires_grad_(False)
+    return [p for p in network.parameters() if p.requires_grad]

@@ -1,0 +1,58 @@
+"""The residual reward of module recovery (paper Eq. 15), also the Reacher primitive's tracking term.
+
+``R = exp(-alpha * d(P^T(t), P^R(t+1)))``: the pose the task module asked for at step t (the
+effector pose at t moved by the commanded twist over one control period) against the pose the
+robot reached at t+1. ``d`` is the position distance plus ``angular_weight`` (m/rad) times the
+rotation angle between the two orientations. The reward depends only on how well the robot
+modules follow the task module, not on the task's own reward. Residual recovery uses it alone;
+the Reacher primitive adds it, weighted, to Eq. 6 so that an output module learns from every step
+how well it realised the command it was given.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import torch
+from tensordict import TensorDictBase
+
+from unn_rl import keys
+from unn_rl.envs.unn_env import UNNEnv
+from unn_rl.modules.rotations import matrix_to_rotvec, rotvec_to_matrix
+
+
+def make_residual_reward(
+    env: UNNEnv, alpha: float, angular_weight: float, weight: float = 1.0, env_reward_weight: float = 0.0
+) -> Callable[[TensorDictBase], TensorDictBase]:
+    """A batch transform writing ``env_reward_weight * env reward + weight * Eq. 15`` as the reward.
+
+    Args:
+        env: the env (for its limbs' kinematic chains and its control period).
+        alpha: 1/m.
+        angular_weight: m/rad.
+        weight: weight of Eq. 15.
+        env_reward_weight: weight of the env's own reward (0: Eq. 15 alone).
+
+    Returns:
+        A function of a collected batch (which must hold each limb's ``command``: build the
+        pipeline with ``keep_intermediate=True``) returning it with the residual reward.
+    """
+    dt = 1.0 / env.control_rate
+    chains = {limb.name: limb.chain for limb in env.limbs}
+
+    def residual(data: TensorDictBase) -> TensorDictBase:
+        distances = []
+        for name, chain in chains.items():
+            with torch.no_grad():
+                pos, rot = chain(data[keys.joint_pos(name)])
+                reached_pos, reached_rot = chain(data["next", *keys.joint_pos(name)])
+            command = data[keys.command(name)]
+            target_pos = pos + command[..., :3] * keys.COMMAND_LINEAR_SCALE * dt
+            target_rot = rotvec_to_matrix(command[..., 3:] * keys.COMMAND_ANGULAR_SCALE * dt) @ rot
+            angle = matrix_to_rotvec(target_rot @ reached_rot.transpose(-1, -2)).norm(dim=-1)
+            distances.append((target_pos - reached_pos).norm(dim=-1) + angular_weight * angle)
+        residual_reward = torch.exp(-alpha * torch.stack(distances, -1).mean(-1)).unsqueeze(-1)
+        reward = env_reward_weight * data["next", "reward"] + weight * residual_reward
+        data["next", "reward"] = reward.to(data["next", "reward"].dtype)
+        return data
+
+    return residual
