@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 import torch
 
-from unn_rl.modules.rotations import axis_angle_to_matrix, matrix_to_rotvec, quat_to_matrix
+from unn_rl.modules.rotations import matrix_to_rotvec, quat_to_matrix, skew
 
 _FREE, _BALL = int(mujoco.mjtJoint.mjJNT_FREE), int(mujoco.mjtJoint.mjJNT_BALL)
 _SLIDE, _HINGE = int(mujoco.mjtJoint.mjJNT_SLIDE), int(mujoco.mjtJoint.mjJNT_HINGE)
@@ -105,6 +105,22 @@ class KinematicChain(torch.nn.Module):
         buffer("joint_qpos0", np.array(qpos0))
         buffer("site_pos", model.site_pos[site_id])
         buffer("site_rot", quat_to_matrix(torch.as_tensor(model.site_quat[site_id], dtype=torch.float64)).numpy())
+        # Precomputed for speed: Rodrigues' K and K^2 of each hinge, which bodies and joints sit
+        # at their parent's origin without rotation, and which DoFs translate.
+        k = skew(torch.as_tensor(np.array(axes), dtype=torch.float64))
+        buffer("joint_k", k.numpy())
+        buffer("joint_k2", (k @ k).numpy())
+        self._hinge_rows = [row for joints in self._bodies for jtype, _, row in joints if jtype == _HINGE]
+        self._hinge_offsets = [off for joints in self._bodies for jtype, off, _ in joints if jtype == _HINGE]
+        self._hinge_index = {row: i for i, row in enumerate(self._hinge_rows)}
+        self._identity_body = [bool(np.allclose(r, np.eye(3))) for r in body_rot]
+        self._joint_offset = [bool(np.any(p != 0)) for p in anchors]
+        slides = [jtype in (_SLIDE,) for joints in self._bodies for jtype, _, _ in joints for _ in
+                  range({_FREE: 6, _BALL: 3}.get(jtype, 1))]
+        free_slides = [i < 3 for joints in self._bodies for jtype, _, _ in joints if jtype == _FREE for i in range(6)]
+        if free_slides:  # a free joint's first three DoFs translate
+            slides = free_slides + slides[6:]
+        self.register_buffer("_slide_mask", torch.tensor(slides).reshape(1, -1), persistent=False)
         self.register_buffer("qpos_indices", torch.tensor(qpos_indices), persistent=False)
         self.register_buffer("dof_indices", torch.tensor(dof_indices), persistent=False)
         home_q = torch.as_tensor(model.qpos0[qpos_indices], dtype=dtype)
@@ -127,6 +143,10 @@ class KinematicChain(torch.nn.Module):
         batch = qpos.shape[:-1]
         pos = torch.zeros(*batch, 3, dtype=dtype, device=qpos.device)
         rot = torch.eye(3, dtype=dtype, device=qpos.device).expand(*batch, 3, 3)
+        # One sin/cos for every hinge of the chain; Rodrigues' matrices K and K^2 are precomputed.
+        if self._hinge_rows:
+            angles = qpos[..., self._hinge_offsets] - self.joint_qpos0[self._hinge_rows]
+            sines, cosines = torch.sin(angles)[..., None, None], 1 - torch.cos(angles)[..., None, None]
         dof_axes, dof_anchors, dof_slides = [], [], []  # per DoF: world axis, anchor, is_translation
         for k, joints in enumerate(self._bodies):
             if joints and joints[0][0] == _FREE:
@@ -138,16 +158,19 @@ class KinematicChain(torch.nn.Module):
                 dof_slides += [True] * 3 + [False] * 3
                 continue
             pos = pos + _rotate(rot, self.body_pos[k])
-            rot = rot @ self.body_rot[k]
+            if not self._identity_body[k]:
+                rot = rot @ self.body_rot[k]
             for jtype, off, row in joints:
-                anchor = pos + _rotate(rot, self.joint_pos[row])
+                offset = self._joint_offset[row]
+                anchor = pos + _rotate(rot, self.joint_pos[row]) if offset else pos
                 if jtype == _SLIDE:
                     axis = _rotate(rot, self.joint_axis[row])
                     pos = pos + axis * (qpos[..., off] - self.joint_qpos0[row])[..., None]
                     dof_axes.append(axis), dof_anchors.append(anchor), dof_slides.append(True)
                     continue
                 if jtype == _HINGE:
-                    rot = rot @ axis_angle_to_matrix(self.joint_axis[row], qpos[..., off] - self.joint_qpos0[row])
+                    h = self._hinge_index[row]
+                    rot = rot + rot @ (sines[..., h, :, :] * self.joint_k[row] + cosines[..., h, :, :] * self.joint_k2[row])
                     dof_axes.append(_rotate(rot, self.joint_axis[row]))
                     dof_anchors.append(anchor), dof_slides.append(False)
                 else:  # ball
@@ -155,18 +178,16 @@ class KinematicChain(torch.nn.Module):
                     dof_axes += list(rot.unbind(-1))
                     dof_anchors += [anchor] * 3
                     dof_slides += [False] * 3
-                pos = anchor - _rotate(rot, self.joint_pos[row])
+                pos = anchor - _rotate(rot, self.joint_pos[row]) if offset else anchor
         tip_pos = pos + _rotate(rot, self.site_pos)
         tip_rot = rot @ self.site_rot
         if not jacobian:
             return tip_pos, tip_rot, None
-        columns = []
-        for axis, anchor, slide in zip(dof_axes, dof_anchors, dof_slides):
-            if slide:
-                columns.append(torch.cat([axis, torch.zeros_like(axis)], dim=-1))
-            else:
-                columns.append(torch.cat([torch.linalg.cross(axis, tip_pos - anchor), axis], dim=-1))
-        return tip_pos, tip_rot, torch.stack(columns, dim=-1)
+        axes = torch.stack(dof_axes, dim=-1)  # (..., 3, nv)
+        lever = tip_pos[..., None] - torch.stack(dof_anchors, dim=-1)
+        linear = torch.where(self._slide_mask, axes, torch.linalg.cross(axes, lever, dim=-2))
+        angular = torch.where(self._slide_mask, torch.zeros_like(axes), axes)
+        return tip_pos, tip_rot, torch.cat([linear, angular], dim=-2)
 
     def forward(self, qpos: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Tip pose.
@@ -206,5 +227,5 @@ class KinematicChain(torch.nn.Module):
             Effector state of shape (..., 9).
         """
         pos, rot, jac = self.pose_and_jacobian(qpos)
-        linear_velocity = torch.einsum("...ij,...j->...i", jac[..., :3, :], qvel.to(jac.dtype))
+        linear_velocity = (jac[..., :3, :] @ qvel.to(jac.dtype)[..., None])[..., 0]
         return torch.cat([pos, linear_velocity, self.orientation_encoding(rot)], dim=-1)

@@ -41,30 +41,35 @@ def quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
     ).reshape(*q.shape[:-1], 3, 3)
 
 
+# matrix_to_quat's tables: the flattened matrix times _PIVOT_AND_PAIRS gives the four pivots
+# 1 +- m00 +- m11 +- m22 (less the constant 1) and the six sums/differences of off-diagonal pairs;
+# _CANDIDATES arranges those ten numbers into the four unnormalised quaternion candidates.
+_PIVOT_AND_PAIRS = torch.tensor([
+    # t0  t1  t2  t3 m21-m12 m02-m20 m10-m01 m01+m10 m02+m20 m12+m21
+    [1, 1, -1, -1, 0, 0, 0, 0, 0, 0],    # m00
+    [0, 0, 0, 0, 0, 0, -1, 1, 0, 0],     # m01
+    [0, 0, 0, 0, 0, 1, 0, 0, 1, 0],      # m02
+    [0, 0, 0, 0, 0, 0, 1, 1, 0, 0],      # m10
+    [1, -1, 1, -1, 0, 0, 0, 0, 0, 0],    # m11
+    [0, 0, 0, 0, -1, 0, 0, 0, 0, 1],     # m12
+    [0, 0, 0, 0, 0, -1, 0, 0, 1, 0],     # m20
+    [0, 0, 0, 0, 1, 0, 0, 0, 0, 1],      # m21
+    [1, -1, -1, 1, 0, 0, 0, 0, 0, 0],    # m22
+], dtype=torch.float64)
+_CANDIDATES = torch.tensor([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
+
+
 def matrix_to_quat(r: torch.Tensor) -> torch.Tensor:
     """Unit quaternions (..., 4) with w >= 0 from rotation matrices (..., 3, 3).
 
     Each of the four candidate formulas is exact where its pivot is largest; picking that one per
     element (Shepperd's method) keeps the result accurate and differentiable everywhere.
     """
-    m00, m01, m02 = r[..., 0, 0], r[..., 0, 1], r[..., 0, 2]
-    m10, m11, m12 = r[..., 1, 0], r[..., 1, 1], r[..., 1, 2]
-    m20, m21, m22 = r[..., 2, 0], r[..., 2, 1], r[..., 2, 2]
-    pivots = torch.stack(
-        [1 + m00 + m11 + m22, 1 + m00 - m11 - m22, 1 - m00 + m11 - m22, 1 - m00 - m11 + m22], dim=-1
-    )
-    root = 2 * torch.sqrt(pivots.clamp_min(1e-12))
-    candidates = torch.stack(
-        [
-            torch.stack([root[..., 0] / 4, (m21 - m12) / root[..., 0], (m02 - m20) / root[..., 0], (m10 - m01) / root[..., 0]], -1),
-            torch.stack([(m21 - m12) / root[..., 1], root[..., 1] / 4, (m01 + m10) / root[..., 1], (m02 + m20) / root[..., 1]], -1),
-            torch.stack([(m02 - m20) / root[..., 2], (m01 + m10) / root[..., 2], root[..., 2] / 4, (m12 + m21) / root[..., 2]], -1),
-            torch.stack([(m10 - m01) / root[..., 3], (m02 + m20) / root[..., 3], (m12 + m21) / root[..., 3], root[..., 3] / 4], -1),
-        ],
-        dim=-2,
-    )
-    best = pivots.argmax(dim=-1)
-    q = torch.gather(candidates, -2, best[..., None, None].expand(*best.shape, 1, 4)).squeeze(-2)
+    terms = r.reshape(*r.shape[:-2], 9) @ _PIVOT_AND_PAIRS.to(r.dtype)
+    terms = torch.cat([terms[..., :4] + 1, terms[..., 4:]], dim=-1)
+    best = terms[..., :4].argmax(dim=-1, keepdim=True)
+    rows = _CANDIDATES.to(r.device)[best.squeeze(-1)]  # (..., 4) indices of the chosen candidate
+    q = torch.gather(terms, -1, rows)
     q = q / q.norm(dim=-1, keepdim=True)
     return q * torch.where(q[..., :1] < 0, -1.0, 1.0).to(q.dtype)
 
