@@ -8,15 +8,21 @@
     python train.py hydra.run.dir=outputs/run1                # resumes outputs/run1 if it has a checkpoint
 
 A run folder gets ``checkpoint.pt``, ``progress.csv``, ``learning_curve.png``, ``eval.json``
-(and ``eval_zero_shot.json`` for transfers), ``wandb/`` and the modules it trained under
-``modules/``. See :mod:`unn_rl.modes` for what each mode trains.
+(and ``eval_zero_shot.json`` for transfers), ``wandb/``, the modules it trained under
+``modules/`` and ``run_info.json`` (commit, command, wall time). See :mod:`unn_rl.modes` for what
+each mode trains. A run folder whose ``run_info.json`` says it finished is skipped (with
+``resume=true``), so a re-launched multirun only runs the jobs that did not finish.
 """
 from __future__ import annotations
 
 import dataclasses
+import datetime
 import json
 import logging
 import os
+import subprocess
+import sys
+import time
 
 import hydra
 import torch
@@ -49,9 +55,29 @@ def run_evaluation(settings: Settings, policy: ModePolicy, path: str) -> dict:
     return evaluation
 
 
+def _commit() -> str:
+    try:
+        here = os.path.dirname(os.path.abspath(__file__))
+        out = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10)
+        dirty = subprocess.run(["git", "-C", here, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return out.stdout.strip() + ("-dirty" if dirty else "") if out.returncode == 0 else "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def _now() -> str:
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
 @hydra.main(config_path="conf", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     """Trains, evaluates and stores one run; see the module docstring."""
+    info_path = os.path.join(cfg.run_dir, "run_info.json")
+    if cfg.resume and os.path.isfile(info_path) and "finished" in json.load(open(info_path)):
+        log.info("%s finished already; skipped (resume=false runs it again)", cfg.run_dir)
+        return
+    started, clock = _now(), time.perf_counter()
     try:
         settings = check_config(cfg)
         torch.set_num_threads(settings.run.torch_threads)
@@ -91,6 +117,10 @@ def main(cfg: DictConfig) -> None:
                            owner_kind=stage.owner_kind, training_config={**config, "frames": result["frames"]},
                            evaluation=figures)
         log.info("stored %s", path)
+    info = {"commit": _commit(), "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]], "started": started,
+            "finished": _now(), "wall_s": round(time.perf_counter() - clock, 1), "frames": result["frames"]}
+    with open(info_path, "w") as f:
+        json.dump(info, f, indent=1)
     log.info("results in %s", os.path.abspath(run_dir))
 
 

@@ -6,7 +6,8 @@ training of the Tennis UNN (collection plus optimisation, the Table 1 PPO settin
 stock DMControlEnv-based PPO on ``reacher`` (the fixed baseline), with the ratios between them and
 the peak memory of each training run.
 
-Usage: ``python benchmarks/bench_throughput.py [--frames N] [--baseline-frames N] [--batch B]``.
+Usage (from the repository root): ``python -m benchmarks.bench_throughput [--frames N]
+[--baseline-frames N] [--batch B]``.
 One JSON line per measurement goes to stdout, then a summary table.
 """
 from __future__ import annotations
@@ -23,6 +24,7 @@ import numpy as np
 import torch
 from mujoco import rollout
 
+from benchmarks.ppo_runs import stock_torchrl_ppo, tennis_unn_ppo
 from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.tennis import Tennis
 from unn_rl.envs.unn_env import UNNEnv
@@ -112,8 +114,6 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--baseline-frames", type=int, default=20_480, help="frames of the stock TorchRL PPO run")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    from benchmarks.ppo_runs import stock_torchrl_ppo, tennis_unn_ppo
-
     model = make_tennis_env(1, nthread=0).model
     results = {
         "mujoco_loop": raw_loop(model, args.batch, args.steps * 4),

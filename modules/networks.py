@@ -5,6 +5,12 @@ Every learned stage (task module, learned output module, vanilla PPO baseline) i
 output, and a state-independent ``log_std`` parameter. When the stage is trained, a TanhNormal of
 (loc, std) is sampled; when it runs frozen, its output is ``tanh(loc)`` (TanhNormal's deterministic
 sample), so one set of weights serves both. A network is rebuilt from its ``architecture`` dict.
+
+A network may have an analytic *prior* (residual policy learning): a module of the same inputs
+whose action, in [-1, 1], the network corrects: ``loc = atanh(PRIOR_SHRINK * prior(x)) + mlp(x)``.
+The prior is named in the architecture (``prior: "dls"``) but not stored: it depends on where the
+robot stands in the task's arena, so whoever loads the network attaches it
+(:meth:`GaussianMLP.attach_prior`).
 """
 from __future__ import annotations
 
@@ -14,6 +20,9 @@ import torch
 from torch import nn
 
 _ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU}
+PRIORS = (None, "dls")
+# Keeps atanh of a saturated prior finite; the network's own output can still reach +-1.
+PRIOR_SHRINK = 0.95
 
 
 def make_mlp(in_dim: int, out_dim: int, hidden: tuple[int, ...], activation: str = "tanh") -> nn.Sequential:
@@ -35,6 +44,8 @@ class GaussianMLP(nn.Module):
         hidden: hidden layer sizes.
         activation: hidden activation, ``"tanh"`` as in the paper.
         init_log_std: initial log standard deviation of the Gaussian head.
+        prior: the kind of analytic prior the network corrects (None or ``"dls"``); attach the
+            prior module with :meth:`attach_prior` before use.
     """
 
     def __init__(
@@ -44,9 +55,14 @@ class GaussianMLP(nn.Module):
         hidden: tuple[int, ...] = (128, 64),
         activation: str = "tanh",
         init_log_std: float = -0.5,
+        prior: str | None = None,
     ):
         super().__init__()
+        if prior not in PRIORS:
+            raise ValueError(f"unknown prior {prior!r}; priors are {PRIORS}")
         self.in_dims, self.out_dim, self.hidden, self.activation = tuple(in_dims), out_dim, tuple(hidden), activation
+        self.prior_kind = prior
+        self.prior: nn.Module | None = None
         self.mlp = make_mlp(sum(self.in_dims), out_dim, self.hidden, activation)
         self.log_std = nn.Parameter(torch.full((out_dim,), float(init_log_std)))
         # A small last layer starts every policy near the centre of its output range.
@@ -58,11 +74,26 @@ class GaussianMLP(nn.Module):
     def architecture(self) -> dict[str, Any]:
         """What :func:`build_network` needs to rebuild this network."""
         return {"class": "GaussianMLP", "in_dims": list(self.in_dims), "out_dim": self.out_dim,
-                "hidden": list(self.hidden), "activation": self.activation}
+                "hidden": list(self.hidden), "activation": self.activation, "prior": self.prior_kind}
+
+    def attach_prior(self, prior: nn.Module) -> "GaussianMLP":
+        """Gives the network its prior module (taking the network's inputs, returning actions in [-1, 1])."""
+        if self.prior_kind is None:
+            raise ValueError("this network was built without a prior")
+        # Kept out of the module tree: the prior is analytic, rebuilt by whoever loads the network.
+        self.__dict__["prior"] = prior
+        return self
 
     def loc(self, *inputs: torch.Tensor) -> torch.Tensor:
         """Pre-tanh mean of the output."""
-        return self.mlp(torch.cat(inputs, dim=-1))
+        loc = self.mlp(torch.cat(inputs, dim=-1))
+        if self.prior_kind is not None:
+            if self.prior is None:
+                raise RuntimeError(f"network with a {self.prior_kind!r} prior used before attach_prior()")
+            with torch.no_grad():
+                prior = self.prior(*inputs)
+            loc = loc + torch.atanh(PRIOR_SHRINK * prior.clamp(-1.0, 1.0))
+        return loc
 
     def forward(self, *inputs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Pre-tanh mean and standard deviation, for a TanhNormal."""
@@ -87,4 +118,5 @@ def build_network(architecture: dict[str, Any]) -> nn.Module:
     cls = arch.pop("class")
     if cls != "GaussianMLP":
         raise ValueError(f"unknown network class {cls!r} in architecture {architecture}")
-    return GaussianMLP(tuple(arch["in_dims"]), arch["out_dim"], tuple(arch["hidden"]), arch["activation"])
+    return GaussianMLP(tuple(arch["in_dims"]), arch["out_dim"], tuple(arch["hidden"]), arch["activation"],
+                       prior=arch.get("prior"))

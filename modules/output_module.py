@@ -1,7 +1,9 @@
 """Robot output modules m_o^r: effector command (+ the limb's joint state) to joint action.
 
 The learned output module is a :class:`~unn_rl.modules.networks.GaussianMLP` (two hidden layers of
-128 and 64, tanh, paper section 4) over (command, joint_pos, joint_vel). The HCL virtual robot's
+128 and 64, tanh, paper section 4) over (command, joint_pos, joint_vel), either alone (the paper's)
+or correcting the analytic module (``prior="dls"``, residual policy learning: it starts from a
+module that already realises commands, and RL gives it the posture bias of its Reacher reward). The HCL virtual robot's
 output module is the identity: its action is the command. The analytic one (damped least
 squares) is in :mod:`unn_rl.modules.analytic_output`.
 """
@@ -12,6 +14,7 @@ from tensordict.nn import TensorDictModule
 
 from unn_rl import keys
 from unn_rl.contract import StageContract
+from unn_rl.modules.analytic_output import AnalyticOutputModule
 from unn_rl.modules.networks import DeterministicHead, GaussianMLP
 
 OUTPUT_HIDDEN = (128, 64)
@@ -32,9 +35,24 @@ def output_contract(limb: str, owner: str, nq: int, nv: int, action_dim: int, co
     )
 
 
-def make_output_network(nq: int, nv: int, action_dim: int) -> GaussianMLP:
-    """A fresh learned output network for a limb with the given joint-state and action sizes."""
-    return GaussianMLP((keys.COMMAND_DIM, nq, nv), action_dim, hidden=OUTPUT_HIDDEN)
+def make_output_network(nq: int, nv: int, action_dim: int, prior: str | None = None) -> GaussianMLP:
+    """A fresh learned output network for a limb with the given joint-state and action sizes.
+
+    Args:
+        nq: size of the limb's joint positions.
+        nv: size of its joint velocities.
+        action_dim: size of its action.
+        prior: None (the paper's plain MLP) or ``"dls"`` (the MLP corrects the analytic module;
+            attach it with :func:`attach_output_prior`).
+    """
+    return GaussianMLP((keys.COMMAND_DIM, nq, nv), action_dim, hidden=OUTPUT_HIDDEN, prior=prior)
+
+
+def attach_output_prior(network: GaussianMLP, chain, config) -> GaussianMLP:
+    """Attaches the analytic prior a network was built for, from the limb's chain in this arena."""
+    if network.prior_kind == "dls":
+        network.attach_prior(AnalyticOutputModule(chain, config))
+    return network
 
 
 def make_frozen_output_module(limb: str, network: GaussianMLP) -> TensorDictModule:

@@ -23,7 +23,8 @@ from unn_rl.envs.tasks.base import Task, TaskInterfaceError
 from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modes import MODES, HCLMode
 
-SECTIONS = {"task", "robot", "limbs", "mode", "logger", "ppo", "env", "eval",
+# ``row`` is an experiment's table metadata (see unn_rl.report), read by the report, not here.
+SECTIONS = {"task", "robot", "limbs", "mode", "logger", "ppo", "env", "eval", "row",
             *(f.name for f in dataclasses.fields(RunConfig))}
 
 

@@ -38,7 +38,7 @@ from unn_rl.config import check_field
 from unn_rl.contract import StageContract
 from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modules.analytic_output import make_analytic_output_module
-from unn_rl.modules.networks import GaussianMLP, build_network
+from unn_rl.modules.networks import PRIORS, GaussianMLP, build_network
 from unn_rl.modules.output_module import output_contract
 from unn_rl.modules.task_module import make_task_network, task_contract
 from unn_rl.modules.transparent import make_transparent_task_module
@@ -61,6 +61,8 @@ class PrimitiveMode:
             module's commands) added to the Reacher's reward; 0 trains on Eq. 6 alone.
         alpha: Eq. 15's normalisation, 1/m.
         angular_weight: metres per radian in Eq. 15's pose distance.
+        output_prior: the learned output module's analytic prior: ``"dls"`` (it corrects the
+            damped-least-squares module) or None (the paper's plain MLP).
     """
 
     name: str = "primitive"
@@ -69,8 +71,10 @@ class PrimitiveMode:
     tracking_weight: float = 1.0
     alpha: float = 50.0
     angular_weight: float = 0.25
+    output_prior: Optional[str] = "dls"
 
     def __post_init__(self):
+        _check_prior(self.output_prior)
         for name in ("linear_gain", "angular_gain", "alpha"):
             check_field(getattr(self, name) > 0, name, f"must be > 0, got {getattr(self, name)}")
         for name in ("tracking_weight", "angular_weight"):
@@ -82,6 +86,10 @@ class VanillaMode:
     """``mode=ppo``: the vanilla PPO baseline, trained whole."""
 
     name: str = "ppo"
+
+
+def _check_prior(prior: Optional[str]) -> None:
+    check_field(prior in PRIORS, "output_prior", f"must be one of {list(PRIORS)}, got {prior!r}")
 
 
 def _check_source(source: str) -> None:
@@ -182,14 +190,17 @@ class RecoveryMode:
         task_module: the stored (original) task module.
         alpha: Eq. 15's normalisation, 1/m (residual only).
         angular_weight: metres per radian of orientation error in Eq. 15's pose distance.
+        output_prior: the recovered output module's analytic prior (see :class:`PrimitiveMode`).
     """
 
     name: str = "recovery_classic"
     task_module: Optional[str] = None
     alpha: float = 50.0
     angular_weight: float = 0.1
+    output_prior: Optional[str] = "dls"
 
     def __post_init__(self):
+        _check_prior(self.output_prior)
         check_field(self.name in ("recovery_classic", "recovery_residual"), "name",
                     f"must be recovery_classic or recovery_residual, got {self.name!r}")
         _check_file(self.task_module, "task_module")
@@ -294,7 +305,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
     """
     task_file = f"{env.task.name}_task.unnmod"
     if isinstance(mode, PrimitiveMode):
-        limbs = [make_limb_modules(limb) for limb in env.limbs]
+        limbs = [make_limb_modules(limb, prior=mode.output_prior) for limb in env.limbs]
         (limb,) = limbs
         task = make_transparent_task_module(limb.limb, mode.linear_gain, mode.angular_gain)
         tracking = mode.tracking_weight > 0
@@ -341,7 +352,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
                           train_frames=_frames(mode.finetune_fraction, mode.original_frames, frames_per_batch),
                           zero_shot=True)
 
-    limbs = [make_limb_modules(limb) for limb in env.limbs]  # recovery: fresh robot modules
+    limbs = [make_limb_modules(limb, prior=mode.output_prior) for limb in env.limbs]  # recovery: fresh modules
     residual = mode.name == "recovery_residual"
     actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=residual)
     trainable = [p for m in limbs for p in m.output.parameters()]

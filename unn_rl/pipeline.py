@@ -21,6 +21,7 @@ from unn_rl.modules.input_module import make_input_module
 from unn_rl.modules.networks import GaussianMLP
 from unn_rl.modules.output_module import (
     ConcatenatedHeads,
+    attach_output_prior,
     make_frozen_output_module,
     make_identity_output_module,
     make_output_network,
@@ -53,12 +54,23 @@ def ppo_keys(stage: str) -> tuple[NestedKey, NestedKey]:
     return keys.sample(stage), keys.sample_log_prob(stage)
 
 
-def make_limb_modules(limb: Limb, output: GaussianMLP | TensorDictModule | None = None) -> LimbModules:
-    """A limb's robot modules: FK input and the given output (a fresh learned network when None;
-    the identity for the HCL virtual robot)."""
+def make_limb_modules(
+    limb: Limb, output: GaussianMLP | TensorDictModule | None = None, prior: str | None = None
+) -> LimbModules:
+    """A limb's robot modules.
+
+    Args:
+        limb: the env's limb.
+        output: its output module; when None, a fresh learned network (the identity for the HCL
+            virtual robot).
+        prior: the fresh network's analytic prior (None or ``"dls"``); a given network's prior, if
+            it has one, is attached from this limb's chain either way.
+    """
     if output is None:
         output = (make_identity_output_module(limb.name) if limb.is_virtual
-                  else make_output_network(limb.nq, limb.nv, limb.action_dim))
+                  else make_output_network(limb.nq, limb.nv, limb.action_dim, prior=prior))
+    if isinstance(output, GaussianMLP):
+        attach_output_prior(output, limb.chain, limb.robot.config)
     return LimbModules(limb=limb.name, input=make_input_module(limb.name, limb.chain), output=output)
 
 

@@ -4,3 +4,4 @@ name: recovery_residual
 task_module: null             # path of the original stored task module
 alpha: 50.0                   # 1/m
 angular_weight: 0.1           # m per radian in the pose distance
+output_prior: dls             # dls: the MLP corrects the analytic module; null: the paper's plain MLP

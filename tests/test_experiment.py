@@ -1,0 +1,62 @@
+"""The Tennis Table 1/4 experiment config end to end on a tiny budget, through the report command."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from unn_rl.report import ReportError, load_rows, main as report_main
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TINY = ["env.batch_size=8", "env.nthread=1", "ppo.frames_per_batch=64", "ppo.minibatch_size=32", "ppo.epochs=1",
+        "ppo.total_frames=128", "eval.episodes=3", "eval.batch_size=3", "task.time_limit=10", "logger=csv",
+        "logger.progress_bar=false", "env.seed=0,1"]
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def multirun(tmp_path_factory):
+    sweep = tmp_path_factory.mktemp("tennis") / "multirun"
+    command = [sys.executable, os.path.join(ROOT, "train.py"), "-m", "experiment=tennis_table1", *TINY,
+               f"hydra.sweep.dir={sweep}"]
+    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=900)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return sweep, command
+
+
+def test_every_row_and_seed_ran(multirun):
+    sweep, _ = multirun
+    rows = load_rows(str(sweep))
+    assert [r["row"]["name"] for r in rows][:2] == ["unn_original", "unn_bb_0"]
+    assert len(rows) == 11 and all(len(r["jobs"]) == 2 for r in rows)
+
+
+def test_report_writes_the_table_and_curves(multirun, tmp_path, capsys):
+    sweep, _ = multirun
+    assert report_main([str(sweep), "--out", str(tmp_path), "--title", "tennis"]) == 0
+    table = (tmp_path / "table.md").read_text()
+    assert "| UNN original | Kuka | 100% |" in table and "18.74" in table and "Recovery residual" in table
+    assert (tmp_path / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    provenance = json.loads((tmp_path / "provenance.json").read_text())
+    assert provenance["jobs"] == 22 and provenance["commits"] and provenance["job_wall_s_sum"] > 0
+
+
+def test_relaunch_skips_finished_jobs(multirun):
+    sweep, command = multirun
+    before = {p: os.path.getmtime(os.path.join(sweep, p, "eval.json")) for p in os.listdir(sweep)
+              if os.path.isfile(os.path.join(sweep, p, "eval.json"))}
+    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "finished already" in result.stdout + result.stderr
+    after = {p: os.path.getmtime(os.path.join(sweep, p, "eval.json")) for p in before}
+    assert after == before
+
+
+def test_report_refuses_a_folder_without_jobs(tmp_path):
+    with pytest.raises(ReportError, match="no job folders"):
+        load_rows(str(tmp_path))
+    assert report_main([str(tmp_path / "missing")]) == 2

@@ -1,0 +1,201 @@
+"""Turns a multirun folder into the paper's table layout (Markdown) and its learning-curve figure.
+
+Usage: ``python -m unn_rl.report MULTIRUN_DIR [--out results/tennis]``.
+
+Each job folder of the multirun holds ``.hydra/config.yaml`` (whose ``row`` section names the
+table row: its case, configuration, training percentage, the metric, the paper's figure and the
+row whose performance a transfer is compared with), ``eval.json`` (per-episode metrics),
+``progress.csv`` (the learning curve) and ``run_info.json`` (commit and wall time). Rows gather
+the jobs of every seed.
+
+Performance is the mean of the row's metric over every evaluation episode of every seed; its 95%
+interval is a two-level bootstrap (seeds resampled, then episodes within each seed), so it holds
+both the seed-to-seed and the episode-to-episode spread.
+"""
+from __future__ import annotations
+
+import argparse
+import collections
+import csv
+import json
+import math
+import os
+import sys
+from typing import Any
+
+import numpy as np
+from omegaconf import OmegaConf
+
+ROW_FIELDS = ("name", "case", "config", "training", "metric", "paper", "kept_of", "order")
+BOOTSTRAP_SAMPLES = 2000
+
+
+class ReportError(ValueError):
+    """A multirun folder the report cannot read; the message names the folder or file."""
+
+
+def _load_job(folder: str) -> dict[str, Any] | None:
+    config_path = os.path.join(folder, ".hydra", "config.yaml")
+    if not os.path.isfile(config_path):
+        return None
+    config = OmegaConf.to_container(OmegaConf.load(config_path), resolve=False)
+    row = config.get("row")
+    if not isinstance(row, dict):
+        raise ReportError(f"{config_path}: has no `row` section; run the experiment config (experiment=...)")
+    missing = [field for field in ROW_FIELDS if field not in row]
+    if missing:
+        raise ReportError(f"{config_path}: row is missing {missing}")
+    eval_path = os.path.join(folder, "eval.json")
+    if not os.path.isfile(eval_path):
+        raise ReportError(f"{folder}: no eval.json; the job did not finish (re-launch the multirun to resume it)")
+    with open(eval_path) as f:
+        evaluation = json.load(f)
+    kind, _, name = row["metric"].partition("/")
+    if kind not in ("sum", "final") or name not in evaluation.get(kind, {}):
+        raise ReportError(f"{eval_path}: no metric {row['metric']!r}; it has "
+                          f"{sorted('sum/' + k for k in evaluation.get('sum', {}))}")
+    info_path = os.path.join(folder, "run_info.json")
+    info = json.load(open(info_path)) if os.path.isfile(info_path) else {}
+    return {"folder": folder, "row": row, "seed": config.get("env", {}).get("seed"),
+            "episodes": np.asarray(evaluation[kind][name], dtype=np.float64), "info": info,
+            "curve": _read_curve(os.path.join(folder, "progress.csv"))}
+
+
+def _read_curve(path: str) -> tuple[np.ndarray, np.ndarray] | None:
+    if not os.path.isfile(path):
+        return None
+    frames, returns = [], []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            value = float(r["episode_return"])
+            if math.isfinite(value):
+                frames.append(int(r["frames"]))
+                returns.append(value)
+    return np.asarray(frames), np.asarray(returns)
+
+
+def load_rows(multirun_dir: str) -> list[dict[str, Any]]:
+    """Every row of a multirun, its jobs gathered, in the experiment's order.
+
+    Raises:
+        ReportError: the folder has no job, or a job is incomplete or malformed.
+    """
+    if not os.path.isdir(multirun_dir):
+        raise ReportError(f"{multirun_dir}: no such folder")
+    jobs = [job for entry in sorted(os.listdir(multirun_dir))
+            if (job := _load_job(os.path.join(multirun_dir, entry))) is not None]
+    if not jobs:
+        raise ReportError(f"{multirun_dir}: no job folders (with .hydra/config.yaml) in it")
+    rows = collections.OrderedDict()
+    for job in sorted(jobs, key=lambda j: (j["row"]["order"], str(j["seed"]))):
+        rows.setdefault(job["row"]["name"], {"row": job["row"], "jobs": []})["jobs"].append(job)
+    return list(rows.values())
+
+
+def performance(jobs: list[dict[str, Any]], seed: int = 0) -> tuple[float, float, float]:
+    """Mean over all episodes of all seeds, and its 95% two-level bootstrap interval."""
+    rng = np.random.default_rng(seed)
+    per_seed = [job["episodes"] for job in jobs]
+    mean = float(np.mean(np.concatenate(per_seed)))
+    samples = np.empty(BOOTSTRAP_SAMPLES)
+    for b in range(BOOTSTRAP_SAMPLES):
+        chosen = rng.integers(len(per_seed), size=len(per_seed))
+        samples[b] = np.mean(np.concatenate([rng.choice(per_seed[i], size=len(per_seed[i])) for i in chosen]))
+    low, high = np.percentile(samples, [2.5, 97.5])
+    return mean, float(low), float(high)
+
+
+def markdown_table(rows: list[dict[str, Any]]) -> str:
+    """The paper's table layout with our figures beside the paper's and the share each transfer keeps."""
+    figures = {r["row"]["name"]: performance(r["jobs"]) for r in rows}
+    lines = ["| Case | Config | Training | Ours (mean [95% CI]) | Seeds x episodes | Paper | Ours kept | Paper kept |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        row, (mean, low, high) = r["row"], figures[r["row"]["name"]]
+        episodes = f"{len(r['jobs'])} x {len(r['jobs'][0]['episodes'])}"
+        kept = paper_kept = ""
+        base = row["kept_of"]
+        if base and base in figures and figures[base][0]:
+            kept = f"{100 * mean / figures[base][0]:.0f}%"
+            base_paper = next(x["row"]["paper"] for x in rows if x["row"]["name"] == base)
+            if row["paper"] is not None and base_paper:
+                paper_kept = f"{100 * row['paper'] / base_paper:.0f}%"
+        paper = "" if row["paper"] is None else f"{row['paper']:g}"
+        lines.append(f"| {row['case']} | {row['config']} | {row['training']} | {mean:.2f} [{low:.2f}, {high:.2f}] | "
+                     f"{episodes} | {paper} | {kept} | {paper_kept} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
+    """Mean episode return against frames, one line per row, shaded between the seeds' min and max."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 5), dpi=110)
+    for r in rows:
+        curves = [job["curve"] for job in r["jobs"] if job["curve"] is not None and len(job["curve"][0])]
+        if not curves:
+            continue
+        grid = np.unique(np.concatenate([frames for frames, _ in curves]))
+        values = np.stack([np.interp(grid, frames, returns) for frames, returns in curves])
+        label = f"{r['row']['case']} ({r['row']['config']}, {r['row']['training']})"
+        line, = ax.plot(grid, values.mean(axis=0), label=label)
+        ax.fill_between(grid, values.min(axis=0), values.max(axis=0), color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("frames")
+    ax.set_ylabel("mean episode return")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def write_report(multirun_dir: str, out: str, title: str) -> dict[str, str]:
+    """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, commands, wall time) to ``out``."""
+    rows = load_rows(multirun_dir)
+    os.makedirs(out, exist_ok=True)
+    table_path = os.path.join(out, "table.md")
+    with open(table_path, "w") as f:
+        f.write(markdown_table(rows))
+    curves_path = plot_curves(rows, os.path.join(out, "curves.png"), title)
+    infos = [job["info"] for r in rows for job in r["jobs"]]
+    provenance = {
+        "multirun": os.path.abspath(multirun_dir),
+        "commits": sorted({i.get("commit", "unknown") for i in infos}),
+        "jobs": len(infos),
+        "job_wall_s_sum": round(sum(i.get("wall_s", 0.0) for i in infos), 1),
+        "first_start": min((i["started"] for i in infos if "started" in i), default=None),
+        "last_end": max((i["finished"] for i in infos if "finished" in i), default=None),
+    }
+    provenance_path = os.path.join(out, "provenance.json")
+    with open(provenance_path, "w") as f:
+        json.dump(provenance, f, indent=1)
+    return {"table": table_path, "curves": curves_path, "provenance": provenance_path}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("multirun_dir", help="the multirun folder (hydra.sweep.dir)")
+    parser.add_argument("--out", default=None, help="where to write the report (default: the multirun folder)")
+    parser.add_argument("--title", default="learning curves", help="the figure's title")
+    args = parser.parse_args(argv)
+    try:
+        paths = write_report(args.multirun_dir, args.out or args.multirun_dir, args.title)
+    except ReportError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    with open(paths["table"]) as f:
+        print(f.read())
+    for name, path in paths.items():
+        print(f"{name}: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
