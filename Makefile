@@ -8,6 +8,7 @@ setup:
 
 demo: setup
 	$(PY) -m unn_rl.robots_report
+	$(PY) train.py hydra.run.dir=outputs/demo
 
 test: setup
 	$(PY) -m pytest -q

@@ -8,10 +8,10 @@ defaults:
   - _self_
 
 ppo:                          # unn_rl.ppo.PPOConfig
-  total_frames: 1000000       # env steps, summed over the batch of simulations
-  frames_per_batch: 4096      # a multiple of env.batch_size
-  epochs: 5
-  minibatch_size: 512
+  total_frames: 491520        # env steps, summed over the batch of simulations (30 batches)
+  frames_per_batch: 16384     # a multiple of env.batch_size (64 steps of 256 simulations)
+  epochs: 4
+  minibatch_size: 4096
   lr: 3.0e-4
   anneal_lr: true             # linearly to 0 over total_frames
   gamma: 0.99
@@ -25,14 +25,14 @@ ppo:                          # unn_rl.ppo.PPOConfig
   checkpoint_every: 10        # batches
 
 env:                          # unn_rl.envs.unn_env.UNNEnv
-  batch_size: 64              # simulations stepped together
+  batch_size: 256             # simulations stepped together
   substeps: 4                 # physics steps per policy step
   nthread: 2                  # threads stepping the physics
   seed: 0                     # also seeds the networks' initialisation
 
 eval:                         # deterministic policy, after training
   episodes: 100
-  batch_size: ${env.batch_size}
+  batch_size: 50
   seed: 1000                  # other episodes than training's
 
 torch_threads: 1

@@ -10,11 +10,9 @@ the two forms being equal (push-through identity); the module solves the smaller
 (nv x nv when nv <= 6, else 6 x 6) with ``torch.linalg.solve``, never an inverse.
 
 Weighting: a limb with fewer than 6 DoF cannot realise every twist, and DLS then returns the
-least-squares best, in the metric ``W`` sets. The default ``w = COMMAND_LINEAR_SCALE /
-COMMAND_ANGULAR_SCALE`` (0.25) makes that metric the command's own normalised units, where a
-full-scale linear and a full-scale angular command count alike; in SI units (w = 1) an error of
-1 rad/s would weigh like 1 m/s, and the linear part, the one tasks mostly need, would be traded
-away for rotation.
+least-squares best, in the metric ``W`` sets. The default ``w = 0.25`` m/rad weighs an angular
+velocity error of 1 rad/s like a linear one of 0.25 m/s: the linear part, the one tasks mostly
+need, is realised first; with w = 1 (SI units) a 5-DoF arm would trade position for rotation.
 
 Damping: away from singularities the damping l is 0 and qdot is exact (nv = 6), the weighted
 least-squares best (nv < 6) or the least-norm solution (nv > 6). It grows, up to ``damping``, only
@@ -52,8 +50,7 @@ class AnalyticOutputModule(torch.nn.Module):
         singular_threshold: smallest singular value of the weighted Jacobian below which damping
             starts (m/rad); 0 gives the constant damping ``damping``. The default damps about
             the worst quarter of uniformly drawn poses of the shipped 5- and 6-DoF arms.
-        angular_weight: weight ``w`` of the angular rows; the default measures twist errors in
-            normalised command units (see the module docstring).
+        angular_weight: weight ``w`` (m/rad) of the angular rows (see the module docstring).
         limit_margin: distance to a joint limit (rad or m) inside which a joint is not driven
             further towards that limit. It must exceed the stopping distance: a joint at full
             speed goes on for one control step and then the servo's lag (I / kv), about 0.06 rad
@@ -66,7 +63,7 @@ class AnalyticOutputModule(torch.nn.Module):
         config: RobotConfig,
         damping: float = 0.05,
         singular_threshold: float = 0.03,
-        angular_weight: float = keys.COMMAND_LINEAR_SCALE / keys.COMMAND_ANGULAR_SCALE,
+        angular_weight: float = 0.25,
         limit_margin: float = 0.1,
     ):
         super().__init__()

@@ -119,8 +119,8 @@ def test_tracks_a_feasible_twist_in_closed_loop(arm):
 
     The twist is J(q0) @ qdot0 for a seeded qdot0, so it is feasible at the start; for the 4- and
     5-DoF arms it drifts out of the range of J as the arm moves, which the short horizon bounds.
-    The error is measured in normalised command units, the metric the module minimises, and on the
-    linear part alone.
+    The error is measured in the module's own metric (angular rows weighted by its
+    ``angular_weight`` in m/rad), the one it minimises, and on the linear part alone.
     """
     q0 = arm.good_pose()
     arm.data.qpos[arm.qpos_idx] = q0
@@ -148,10 +148,11 @@ def test_tracks_a_feasible_twist_in_closed_loop(arm):
     def relative(err, ref):
         return float(np.mean(np.linalg.norm(err, axis=-1) / np.linalg.norm(ref, axis=-1)))
 
-    error = relative((realised - desired) / COMMAND_SCALE, desired[None] / COMMAND_SCALE)
+    metric = np.array([1.0] * 3 + [arm.module.angular_weight] * 3)
+    error = relative((realised - desired) * metric, desired[None] * metric)
     linear = relative(realised[:, :3] - desired[:3], desired[None, :3])
     figures = (
-        f"{arm.config.name}: relative twist error {error:.2%} in command units "
+        f"{arm.config.name}: relative twist error {error:.2%} in the module's metric "
         f"({relative(realised - desired, desired[None]):.2%} in SI units; linear {linear:.2%}, "
         f"angular {relative(realised[:, 3:] - desired[3:], desired[None, 3:]):.2%}; "
         f"servo tracking alone {relative((realised - applied) / COMMAND_SCALE, desired[None] / COMMAND_SCALE):.2%})"

@@ -51,7 +51,7 @@ INPUT_STAGE, TASK_STAGE, OUTPUT_STAGE, VANILLA_STAGE = "input", "task", "output"
 
 EFFECTOR_STATE_DIM = 9
 COMMAND_DIM = 6
-COMMAND_LINEAR_SCALE = 0.5  # m/s at command 1
+COMMAND_LINEAR_SCALE = 2.0  # m/s at command 1
 COMMAND_ANGULAR_SCALE = 2.0  # rad/s at command 1
 EFFECTOR_ENCODING = "pos3-linvel3-rotvec_from_home3-world"
 COMMAND_ENCODING = f"twist6-normalised-linear{COMMAND_LINEAR_SCALE}-angular{COMMAND_ANGULAR_SCALE}-world"

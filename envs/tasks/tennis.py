@@ -58,6 +58,7 @@ class Tennis(Task):
         court_halfwidth: the episode ends when the ball leaves |y| < this (m).
         track_scale: distance (m) of the ``track`` term's Gaussian.
         hcl_home: home position of the HCL paddle (m).
+        paddle_size: half-sizes (m) of the paddle box: thickness, width, height.
     """
 
     name = "tennis"
@@ -70,21 +71,22 @@ class Tennis(Task):
         robots: Mapping[str, RobotConfig],
         reward_weights: Mapping[str, float] | None = None,
         time_limit: int = 500,
-        wall_distance: float = 1.3,
+        wall_distance: float = 1.0,
         gravity: float = -9.81,
         ball_radius: float = 0.04,
         serve_box: Sequence[Sequence[float]] = ((0.5, 0.8), (-0.15, 0.15), (0.9, 1.2)),
         serve_to_wall: float = 0.5,
-        serve_speed: Sequence[float] = (1.5, 2.5),
+        serve_speed: Sequence[float] = (2.5, 3.5),
         serve_elevation: Sequence[float] = (10.0, 40.0),
         serve_azimuth: Sequence[float] = (-10.0, 10.0),
         min_height: float = 0.3,
         court_halfwidth: float = 1.5,
         track_scale: float = 0.3,
         hcl_home: Sequence[float] = (0.35, 0.0, 0.9),
+        paddle_size: Sequence[float] = (0.012, 0.15, 0.15),
     ):
-        robots = {name: self._with_paddle(config) for name, config in robots.items()}
-        super().__init__(robots, reward_weights or {"bounce": 1.0}, time_limit)
+        robots = {name: self._with_paddle(config, paddle_size) for name, config in robots.items()}
+        super().__init__(robots, reward_weights or {"bounce": 1.0, "paddle_hit": 0.5, "track": 0.02}, time_limit)
         self.wall_distance, self.gravity, self.ball_radius = wall_distance, gravity, ball_radius
         self.serve_box = np.asarray(serve_box, dtype=np.float64)
         self.serve_to_wall = serve_to_wall
@@ -94,8 +96,8 @@ class Tennis(Task):
         self.hcl_home = np.asarray(hcl_home, dtype=np.float64)
 
     @staticmethod
-    def _with_paddle(config: RobotConfig) -> RobotConfig:
-        return dataclasses.replace(config, effector=EffectorConfig("paddle", config.effector.offset, ()))
+    def _with_paddle(config: RobotConfig, size: Sequence[float]) -> RobotConfig:
+        return dataclasses.replace(config, effector=EffectorConfig("paddle", config.effector.offset, tuple(size)))
 
     @classmethod
     def reward_terms_names(cls) -> tuple[str, ...]:

@@ -1,0 +1,86 @@
+"""How well each shipped output module tracks effector commands, next to the analytic module.
+
+For every arm robot, the shipped learned output module and the analytic (damped least squares)
+one each drive the Reacher under the transparent task module over the same evaluation episodes
+(same seed, same batch); the median final position error (m and % of reach) and orientation
+error (degrees) of each are printed as a Markdown table and written into the shipped module's
+store metadata (``evaluation``).
+
+Usage: ``python -m unn_rl.output_module_report [--episodes 100] [--no-update]``.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+
+import numpy as np
+import torch
+
+from unn_rl.envs.robot_config import available_robots, load_robot_config
+from unn_rl.envs.tasks.reacher import Reacher
+from unn_rl.envs.unn_env import UNNEnv
+from unn_rl.evaluation import evaluate
+from unn_rl.modes import robot_output_contract
+from unn_rl.modules.analytic_output import make_analytic_output_module
+from unn_rl.modules.transparent import make_transparent_task_module
+from unn_rl.pipeline import make_limb_modules, make_unn_pipeline
+from unn_rl.store import PRETRAINED_DIR, load_module, read_module, update_evaluation
+
+SEED = 1000
+BATCH = 50
+
+
+def track(robot: str, output, episodes: int) -> dict[str, float]:
+    """Median final position and orientation errors of one output module on the Reacher."""
+    config = load_robot_config(robot)
+    env = UNNEnv(Reacher({"arm": config}), batch_size=BATCH, seed=SEED)
+    limb = env.limbs[0]
+    module = output(env, limb)
+    policy = make_unn_pipeline([make_limb_modules(limb, module)], make_transparent_task_module(limb.name), trained=None)
+    result = evaluate(env, policy, episodes, ["position_error", "orientation_error"])
+    env.close()
+    position = float(np.median(result["final"]["position_error"]))
+    return {"median_final_position_error_m": position,
+            "median_final_position_error_pct_reach": 100 * position / config.reach,
+            "median_final_orientation_error_deg": float(np.median(result["final"]["orientation_error"])),
+            "episodes": result["episodes"]}
+
+
+def shipped(robot: str):
+    """A factory of the shipped learned output module of ``robot``."""
+    path = os.path.join(PRETRAINED_DIR, f"{robot}_output.unnmod")
+    return lambda env, limb: load_module(path, robot_output_contract(limb, robot, env.control_rate))
+
+
+def analytic(env, limb):
+    """The analytic output module of a limb."""
+    return make_analytic_output_module(limb.chain, limb.robot.config, limb.name)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Command-line entry point."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--no-update", action="store_true", help="do not write the figures into the store")
+    args = parser.parse_args(argv)
+    torch.set_num_threads(1)
+    arms = [r for r in available_robots() if load_robot_config(r).kind == "arm"
+            and os.path.isfile(os.path.join(PRETRAINED_DIR, f"{r}_output.unnmod"))]
+    print("| robot | module | median final position error | median final orientation error |")
+    print("|---|---|---|---|")
+    for robot in arms:
+        learned, reference = track(robot, shipped(robot), args.episodes), track(robot, analytic, args.episodes)
+        for name, figures in (("shipped (learned)", learned), ("analytic (DLS)", reference)):
+            print(f"| {robot} | {name} | {100 * figures['median_final_position_error_m']:.1f} cm "
+                  f"({figures['median_final_position_error_pct_reach']:.1f}% of reach) | "
+                  f"{figures['median_final_orientation_error_deg']:.1f} deg |")
+        if not args.no_update:
+            path = os.path.join(PRETRAINED_DIR, f"{robot}_output.unnmod")
+            evaluation = dict(read_module(path).provenance["evaluation"])
+            evaluation["command_tracking"] = {"learned": learned, "analytic": reference, "seed": SEED,
+                                              "command": "python -m unn_rl.output_module_report"}
+            update_evaluation(path, evaluation)
+
+
+if __name__ == "__main__":
+    main()
