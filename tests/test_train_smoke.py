@@ -13,7 +13,7 @@ import time
 import pytest
 
 from unn_rl.envs.tasks.reacher import Reacher
-from unn_rl.checkpoint import load_checkpoint
+from unn_rl.checkpoint import CheckpointError, load_checkpoint
 from unn_rl.store import read_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -228,3 +228,35 @@ def test_residual_recovery_logs_the_residual_reward(tennis_runs):
 def test_wrong_mode_settings_fail_clearly(tmp_path, override, named):
     result = _run(tmp_path, tmp_path / "run", "task=tennis", *override.split(), timeout=60)
     assert result.returncode != 0 and named in result.stderr, result.stderr[-2000:]
+
+
+def test_corrupt_checkpoint_falls_back_to_the_previous_one(tmp_path):
+    run_dir = tmp_path / "run"
+    overrides = ["mode=primitive", "logger=csv", "ppo.checkpoint_every=1"]
+    first = _run(tmp_path, run_dir, *overrides, f"ppo.total_frames={4 * FRAMES_PER_BATCH}")
+    assert first.returncode == 0, first.stderr[-3000:]
+    previous = load_checkpoint(str(run_dir / "checkpoint.pt.prev"))["frames"]
+    assert previous == 3 * FRAMES_PER_BATCH
+    path = run_dir / "checkpoint.pt"
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])  # truncated, as by a crash mid-copy
+    with pytest.raises(CheckpointError, match="unreadable"):
+        load_checkpoint(str(path))
+    (run_dir / "run_info.json").unlink()  # the run is not finished any more: train to a longer budget
+    second = _run(tmp_path, run_dir, *overrides, f"ppo.total_frames={6 * FRAMES_PER_BATCH}")
+    assert second.returncode == 0, second.stderr[-3000:]
+    assert f"resumed at {previous}" in second.stdout + second.stderr
+    frames = [int(r["frames"]) for r in _rows(run_dir / "progress.csv")]
+    assert frames == [FRAMES_PER_BATCH * (i + 1) for i in range(6)]
+
+
+def test_same_seed_same_rows_other_seed_other_rows(tmp_path):
+    def rows(name, seed):
+        result = _run(tmp_path, tmp_path / name, "mode=ppo", "logger=csv", f"env.seed={seed}",
+                      f"ppo.total_frames={3 * FRAMES_PER_BATCH}")
+        assert result.returncode == 0, result.stderr[-3000:]
+        timing = {"frames_per_s", "time_s"}
+        return [{k: v for k, v in r.items() if k not in timing} for r in _rows(tmp_path / name / "progress.csv")]
+
+    first, again, other = rows("a", 0), rows("b", 0), rows("c", 1)
+    assert first == again
+    assert first != other

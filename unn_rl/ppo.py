@@ -40,7 +40,7 @@ from torchrl.objectives.value import GAE
 from unn_rl import keys
 from unn_rl.atomic import remove_stale_temporaries
 from unn_rl.checkpoint import (
-    CHECKPOINT, CHECKPOINT_FORMAT, CHECKPOINT_VERSION, get_rng_states, load_checkpoint, save_checkpoint,
+    CHECKPOINT, CHECKPOINT_FORMAT, CHECKPOINT_VERSION, get_rng_states, load_latest_checkpoint, save_checkpoint,
     set_rng_states,
 )
 from unn_rl.config import ConfigError, PPOConfig
@@ -177,9 +177,9 @@ def train(
     loss_module, advantage = make_loss(actor, critic, stage, cfg)
     optimizer = torch.optim.Adam([{"params": trainable}, {"params": list(critic.parameters())}], lr=cfg.lr, eps=1e-5)
 
-    frames, batches, elapsed, resumed_from, state = 0, 0, 0.0, None, None
-    if resume and os.path.exists(ckpt_path):
-        state = load_checkpoint(ckpt_path)
+    frames, batches, elapsed, resumed_from = 0, 0, 0.0, None
+    state = load_latest_checkpoint(ckpt_path) if resume else None
+    if state is not None:
         if state["stage"] != stage:
             raise ValueError(f"{ckpt_path}: the checkpoint trained stage {state['stage']!r}, this run trains {stage!r}")
         actor.load_state_dict(state["actor"])
