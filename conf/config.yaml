@@ -6,6 +6,8 @@ defaults:
   - mode: primitive
   - logger: local
   - _self_
+  - experiment: null                 # experiment=<name>: a whole table's sweep (conf/experiment/)
+  - override hydra/launcher: local   # joblib; hydra/launcher=slurm (submitit) or =ray for clusters
 
 ppo:                          # unn_rl.ppo.PPOConfig
   total_frames: 491520        # env steps, summed over the batch of simulations (30 batches)

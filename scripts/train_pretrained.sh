@@ -9,7 +9,7 @@ robots=("$@")
 for robot in "${robots[@]}"; do
   run="outputs/pretrained/primitive-$robot"
   .venv/bin/python train.py mode=primitive robot="$robot" env.batch_size=256 ppo.frames_per_batch=16384 \
-    ppo.minibatch_size=4096 ppo.epochs=4 ppo.total_frames=491520 logger=csv logger.progress_bar=false \
+    ppo.minibatch_size=4096 ppo.epochs=4 ppo.total_frames=491520 logger=csv logger.progress_bar=false resume=false \
     hydra.run.dir="$run"
   cp "$run/modules/${robot}_output.unnmod" "modules/pretrained/${robot}_output.unnmod"
 done

@@ -260,3 +260,15 @@ def test_same_seed_same_rows_other_seed_other_rows(tmp_path):
     first, again, other = rows("a", 0), rows("b", 0), rows("c", 1)
     assert first == again
     assert first != other
+
+
+def test_two_job_joblib_multirun(tmp_path):
+    sweep = tmp_path / "sweep"
+    command = [sys.executable, os.path.join(ROOT, "train.py"), "-m", *TINY, "mode=ppo", "logger=csv",
+               f"ppo.total_frames={2 * FRAMES_PER_BATCH}", "env.seed=0,1", f"hydra.sweep.dir={sweep}"]
+    result = subprocess.run(command, cwd=ROOT, env=_env(tmp_path), capture_output=True, text=True, timeout=180)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "Joblib" in result.stdout + result.stderr
+    for job in ("0", "1"):
+        with open(sweep / job / "eval.json") as f:
+            assert json.load(f)["episodes"] == 4

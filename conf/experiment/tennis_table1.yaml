@@ -2,8 +2,8 @@
 # The paper's Tables 1 and 4 (Tennis): every row, 3 seeds, in one multirun:
 #   python train.py -m experiment=tennis_table1
 #   python -m unn_rl.report multirun/tennis_table1 --out results/tennis
-# Rows run in the order listed (the basic launcher is sequential), so each transfer finds its
-# original's stored module; re-launching skips finished jobs and resumes unfinished ones.
+# Rows run in the order listed, one at a time, so each transfer finds its original's stored
+# module; re-launching skips finished jobs and resumes unfinished ones.
 defaults:
   - override /task: tennis
   - override /logger: local
@@ -17,6 +17,8 @@ ppo:
 eval:
   episodes: 100
 hydra:
+  launcher:
+    n_jobs: 1                 # in order, one at a time: each transfer row needs its original's module
   sweep:
     dir: multirun/tennis_table1
     subdir: ${row.name}_seed${env.seed}
