@@ -13,7 +13,7 @@ import time
 import pytest
 
 from unn_rl.envs.tasks.reacher import Reacher
-from unn_rl.checkpoint import CheckpointError, load_checkpoint
+from unn_rl.checkpoint import CheckpointError, load_checkpoint, load_latest_checkpoint
 from unn_rl.store import read_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -114,7 +114,7 @@ def test_killed_run_resumes_with_every_step_logged_once(tmp_path):
         proc.stderr.close()
     assert proc.returncode == -signal.SIGKILL
     before = _rows(csv_path)
-    saved = load_checkpoint(str(run_dir / "checkpoint.pt"))["frames"]
+    saved = load_latest_checkpoint(str(run_dir / "checkpoint.pt"))["frames"]
     assert 0 < saved < batches * FRAMES_PER_BATCH
 
     result = _run(tmp_path, run_dir, *overrides)

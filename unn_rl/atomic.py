@@ -6,13 +6,15 @@ import tempfile
 from typing import Any, Callable
 
 
-def atomic_write(path: str, write: Callable[[Any], None], mode: str = "wb") -> None:
+def atomic_write(path: str, write: Callable[[Any], None], mode: str = "wb", keep_previous: str | None = None) -> None:
     """Writes ``path`` through ``write(file)``: a temporary file in the same folder, fsync, rename.
 
     Args:
         path: the file to write; its folder is created if missing.
         write: called with the open temporary file.
         mode: ``"wb"`` or ``"w"``.
+        keep_previous: if given, the file being replaced is moved there just before the rename,
+            once the new one is safely on disk.
     """
     folder = os.path.dirname(path) or "."
     os.makedirs(folder, exist_ok=True)
@@ -23,6 +25,8 @@ def atomic_write(path: str, write: Callable[[Any], None], mode: str = "wb") -> N
             f.flush()
             os.fsync(f.fileno())
         os.chmod(tmp, 0o644)
+        if keep_previous is not None and os.path.exists(path):
+            os.replace(path, keep_previous)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

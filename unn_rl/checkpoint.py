@@ -63,10 +63,8 @@ def save_checkpoint(path: str, state: Mapping[str, Any]) -> None:
     buffer = io.BytesIO()
     torch.save(dict(state), buffer)
     payload = buffer.getvalue()
-    if os.path.exists(path):
-        os.replace(path, path + PREVIOUS_SUFFIX)
-    atomic_write(path, lambda f: torch.save({"payload": torch.frombuffer(bytearray(payload), dtype=torch.uint8),
-                                              "sha256": _digest(payload)}, f))
+    outer = {"payload": torch.frombuffer(bytearray(payload), dtype=torch.uint8), "sha256": _digest(payload)}
+    atomic_write(path, lambda f: torch.save(outer, f), keep_previous=path + PREVIOUS_SUFFIX)
 
 
 def load_checkpoint(path: str) -> dict[str, Any]:
