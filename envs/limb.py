@@ -56,12 +56,12 @@ class Limb:
     @property
     def nq(self) -> int:
         """Size of the limb's joint-position observation."""
-        return len(self.qpos_indices)
+        return self.chain.nq
 
     @property
     def nv(self) -> int:
         """Size of the limb's joint-velocity observation."""
-        return len(self.dof_indices)
+        return self.chain.nv
 
     @property
     def action_dim(self) -> int:

@@ -68,7 +68,7 @@ class UNNEnv(EnvBase):
             )
             action[limb.name] = Composite({keys.ACTION: Bounded(-1.0, 1.0, (*n, limb.action_dim))}, shape=n)
         observation[keys.TASK_OBS] = Unbounded((*n, self.task.task_obs_dim))
-        info_names = [*self.task.reward_terms_names(), *self.task.metric_names(), DIVERGED, CLIPPED]
+        info_names = [*self.task.reward_term_names, *self.task.metric_names, DIVERGED, CLIPPED]
         observation[INFO] = Composite({name: Unbounded((*n, 1)) for name in info_names}, shape=n)
         self.observation_spec = Composite(observation, shape=n)
         self.action_spec = Composite(action, shape=n)

@@ -76,7 +76,7 @@ def test_mode_end_to_end(tmp_path, mode, logger):
     with open(run_dir / "eval.json") as f:
         evaluation = json.load(f)
     assert evaluation["episodes"] == 4 and len(evaluation["return"]) == 4
-    for name in (*Reacher.reward_terms_names(), *Reacher.metric_names()):
+    for name in (*Reacher.reward_term_names, *Reacher.metric_names):
         assert len(evaluation["sum"][name]) == 4 and len(evaluation["final"][name]) == 4
         assert f"sum/{name}" in evaluation["mean"] and f"final/{name}" in evaluation["mean"]
 

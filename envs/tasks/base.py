@@ -41,6 +41,10 @@ class Task(abc.ABC):
     default_limbs: tuple[str, ...] = ()
     #: size of the task observation s^T.
     task_obs_dim: int = 0
+    #: names of the reward terms, in order.
+    reward_term_names: tuple[str, ...] = ()
+    #: names of the per-step evaluation metrics (summed over an episode).
+    metric_names: tuple[str, ...] = ()
 
     def __init__(self, robots: Mapping[str, RobotConfig], reward_weights: Mapping[str, float], time_limit: int):
         if set(robots) != set(self.limb_kinds):
@@ -53,25 +57,15 @@ class Task(abc.ABC):
                     f"task {self.name!r}: robot {config.name!r} is a {config.kind}, but limb {limb!r} takes "
                     f"{' or '.join(self.limb_kinds[limb])} robots"
                 )
-        unknown = set(reward_weights) - set(self.reward_terms_names())
+        unknown = set(reward_weights) - set(self.reward_term_names)
         if unknown:
             raise TaskInterfaceError(
-                f"task {self.name!r}: unknown reward term(s) {sorted(unknown)}; terms are {self.reward_terms_names()}"
+                f"task {self.name!r}: unknown reward term(s) {sorted(unknown)}; terms are {self.reward_term_names}"
             )
         self.robots = dict(robots)
-        self.reward_weights = {k: float(reward_weights.get(k, 0.0)) for k in self.reward_terms_names()}
+        self.reward_weights = {k: float(reward_weights.get(k, 0.0)) for k in self.reward_term_names}
         self.time_limit = int(time_limit)
         self.limbs: list[Limb] = []
-
-    @classmethod
-    @abc.abstractmethod
-    def reward_terms_names(cls) -> tuple[str, ...]:
-        """Names of the reward terms, in order."""
-
-    @classmethod
-    def metric_names(cls) -> tuple[str, ...]:
-        """Names of the per-step evaluation metrics (summed over an episode)."""
-        return ()
 
     @abc.abstractmethod
     def build_arena(self) -> tuple[mujoco.MjSpec, dict[str, AttachedRobot]]:

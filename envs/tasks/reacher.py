@@ -119,13 +119,9 @@ class Reacher(Task):
         self.random_start, self.ik_scale, self.reach_scale, self.spacing = random_start, ik_scale, reach_scale, spacing
         self.orient_scale = orient_scale
 
-    @classmethod
-    def reward_terms_names(cls) -> tuple[str, ...]:
-        return ("ik_match", "reach", "orient")
+    reward_term_names = ("ik_match", "reach", "orient")
 
-    @classmethod
-    def metric_names(cls) -> tuple[str, ...]:
-        return ("position_error", "orientation_error")
+    metric_names = ("position_error", "orientation_error")
 
     def _base_height(self, config: RobotConfig) -> float:
         return 0.7 if config.kind == "leg" else 0.0

@@ -99,13 +99,9 @@ class Tennis(Task):
     def _with_paddle(config: RobotConfig, size: Sequence[float]) -> RobotConfig:
         return dataclasses.replace(config, effector=EffectorConfig("paddle", config.effector.offset, tuple(size)))
 
-    @classmethod
-    def reward_terms_names(cls) -> tuple[str, ...]:
-        return ("bounce", "paddle_hit", "track")
+    reward_term_names = ("bounce", "paddle_hit", "track")
 
-    @classmethod
-    def metric_names(cls) -> tuple[str, ...]:
-        return ("bounces", "paddle_hits")
+    metric_names = ("bounces", "paddle_hits")
 
     def build_arena(self):
         arena = make_arena_spec(name="tennis")
