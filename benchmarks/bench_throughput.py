@@ -91,7 +91,11 @@ def _peak_rss_mib() -> float:
 def _in_child(target, queue, *args):
     # Each training run in its own process, so its peak memory is its own.
     torch.set_num_threads(1)
-    queue.put({**target(*args), "peak_rss_mib": _peak_rss_mib()})
+    try:
+        queue.put({**target(*args), "peak_rss_mib": _peak_rss_mib()})
+    except BaseException as exc:  # the parent must not wait for a result that never comes
+        queue.put({"error": f"{type(exc).__name__}: {exc}"})
+        raise
 
 
 def run_isolated(target, *args) -> dict:
@@ -102,13 +106,15 @@ def run_isolated(target, *args) -> dict:
     proc.start()
     result = queue.get()
     proc.join()
+    if "error" in result:
+        raise RuntimeError(f"{target.__name__} failed: {result['error']}")
     return result
 
 
 def main(argv: list[str] | None = None) -> None:
     """Command-line entry point."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--batch", type=int, default=64, help="simulations per env (Table 1 runs' batch)")
+    parser.add_argument("--batch", type=int, default=256, help="simulations per env (the Table 1 runs' batch)")
     parser.add_argument("--steps", type=int, default=300, help="policy steps for the stepping benchmarks")
     parser.add_argument("--frames", type=int, default=200_000, help="frames of our PPO training run")
     parser.add_argument("--baseline-frames", type=int, default=20_480, help="frames of the stock TorchRL PPO run")

@@ -5,7 +5,9 @@ settings (``conf/experiment/tennis_table1.yaml``), through :func:`unn_rl.ppo.tra
 
 ``stock_torchrl_ppo``: the fixed baseline, TorchRL's stock PPO in the manner of its
 ``sota-implementations/ppo/ppo_mujoco.py`` recipe on ``DMControlEnv("reacher", "easy")``:
-frames_per_batch 2048, 10 epochs, minibatch 64, 2 x 64 tanh actor and critic, TanhNormal.
+frames_per_batch 2048, 10 epochs, minibatch 64, 2 x 64 tanh actor and critic, TanhNormal, and
+GAE as the recipe builds it (``vectorized`` left at its default, which torchrl 0.15 runs as the
+Python-loop estimator).
 """
 from __future__ import annotations
 
@@ -25,7 +27,7 @@ from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
 from unn_rl.conf import CONF_DIR
-from unn_rl.config import LoggerConfig, PPOConfig, load_section
+from unn_rl.config import LoggerConfig, PPOConfig, WandbConfig, load_section
 from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.tennis import Tennis
 from unn_rl.envs.unn_env import UNNEnv
@@ -49,7 +51,7 @@ def tennis_unn_ppo(frames: int, batch: int) -> dict:
     ppo = table1_ppo_settings(frames)
     critic = make_value_network(env, ppo.critic_hidden)
     with tempfile.TemporaryDirectory() as run_dir:
-        logger = make_run_logger(run_dir, LoggerConfig(progress_bar=False, wandb={"enabled": False}), "bench")
+        logger = make_run_logger(run_dir, LoggerConfig(progress_bar=False, wandb=WandbConfig(enabled=False)), "bench")
         start = time.perf_counter()
         result = train(env, policy.actor, critic, policy.stage, policy.trainable, ppo, run_dir, logger, resume=False)
         seconds = time.perf_counter() - start
@@ -85,7 +87,7 @@ def stock_torchrl_ppo(frames: int) -> dict:
     collector = Collector(_stock_env, actor, frames_per_batch=frames_per_batch, total_frames=frames)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(frames_per_batch), sampler=SamplerWithoutReplacement(),
                                     batch_size=minibatch)
-    advantage = GAE(gamma=0.99, lmbda=0.95, value_network=critic, vectorized=True)
+    advantage = GAE(gamma=0.99, lmbda=0.95, value_network=critic)
     loss_module = ClipPPOLoss(actor, critic, clip_epsilon=0.2, loss_critic_type="l2", entropy_coeff=0.0,
                               critic_coeff=0.25, normalize_advantage=True)
     optimizer = torch.optim.Adam(loss_module.parameters(), lr=3e-4, eps=1e-5)
