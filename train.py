@@ -8,7 +8,7 @@
     python train.py hydra.run.dir=outputs/run1                # resumes outputs/run1 if it has a checkpoint
 
 A run folder gets ``checkpoint.pt``, ``progress.csv``, ``learning_curve.png``, ``eval.json``
-(and ``eval_zero_shot.json`` for transfers), ``wandb/``, the modules it trained under
+(and ``eval_zero_shot.json`` for transfers), ``rollout.gif`` (a deterministic rollout), ``wandb/``, the modules it trained under
 ``modules/`` and ``run_info.json`` (commit, command, wall time). See :mod:`unn_rl.modes` for what
 each mode trains. A run folder whose ``run_info.json`` says it finished is skipped (with
 ``resume=true``), so a re-launched multirun only runs the jobs that did not finish.
@@ -36,6 +36,7 @@ from unn_rl.modes import ModePolicy, make_mode_policy
 from unn_rl.ppo import make_value_network, train
 from unn_rl.run_logging import make_run_logger
 from unn_rl.store import save_module
+from unn_rl.video import record_rollout
 
 log = logging.getLogger(__name__)
 MODULES_DIR = "modules"
@@ -111,6 +112,13 @@ def main(cfg: DictConfig) -> None:
     env.close()
 
     evaluation = run_evaluation(settings, policy, os.path.join(run_dir, "eval.json"))
+    if settings.eval.video:
+        video_env = make_env(settings, 1, settings.eval.seed)
+        try:
+            log.info("video %s", record_rollout(video_env, policy.actor, os.path.join(run_dir, "rollout.gif"),
+                                                settings.eval.video_steps))
+        finally:
+            video_env.close()
     figures = {"episodes": evaluation["episodes"], **evaluation["mean"]}
     for stage in policy.stored:
         path = save_module(os.path.join(run_dir, MODULES_DIR, stage.filename), stage.network, stage.contract,

@@ -36,6 +36,8 @@ eval:                         # deterministic policy, after training
   episodes: 100
   batch_size: 50
   seed: 1000                  # other episodes than training's
+  video: true                 # rollout.gif: simulation 0, deterministic actions (OSMesa without a GPU)
+  video_steps: 250            # policy steps filmed (5 s at 50 Hz)
 
 torch_threads: 1
 resume: true                  # continue from run_dir/checkpoint.pt when there is one

@@ -13,7 +13,7 @@ from unn_rl.report import ReportError, load_rows, main as report_main
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TINY = ["env.batch_size=8", "env.nthread=1", "ppo.frames_per_batch=64", "ppo.minibatch_size=32", "ppo.epochs=1",
         "ppo.total_frames=128", "eval.episodes=3", "eval.batch_size=3", "task.time_limit=10", "logger=csv",
-        "logger.progress_bar=false", "env.seed=0,1"]
+        "logger.progress_bar=false", "eval.video=false", "env.seed=0,1"]
 
 pytestmark = pytest.mark.slow
 

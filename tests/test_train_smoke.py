@@ -20,7 +20,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FRAMES_PER_BATCH = 64
 # 8 simulations, 10-step episodes, 64 frames a batch: a batch takes a fraction of a second.
 TINY = [f"ppo.frames_per_batch={FRAMES_PER_BATCH}", "ppo.minibatch_size=32", "ppo.epochs=2", "env.batch_size=8",
-        "env.nthread=1", "eval.episodes=4", "eval.batch_size=4", "task.time_limit=10", "logger.progress_bar=false"]
+        "env.nthread=1", "eval.episodes=4", "eval.batch_size=4", "task.time_limit=10", "logger.progress_bar=false",
+        "eval.video_steps=6"]
 
 pytestmark = pytest.mark.slow
 
@@ -72,6 +73,8 @@ def test_mode_end_to_end(tmp_path, mode, logger):
 
     with open(run_dir / "learning_curve.png", "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    with open(run_dir / "rollout.gif", "rb") as f:
+        assert f.read(6) == b"GIF89a"
 
     with open(run_dir / "eval.json") as f:
         evaluation = json.load(f)

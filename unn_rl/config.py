@@ -180,9 +180,11 @@ class EvalConfig:
     episodes: int = 100
     batch_size: int = 64
     seed: int = 1000
+    video: bool = True
+    video_steps: int = 250
 
     def __post_init__(self):
-        for name in ("episodes", "batch_size"):
+        for name in ("episodes", "batch_size", "video_steps"):
             check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
 
 
