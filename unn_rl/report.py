@@ -8,6 +8,9 @@ row whose performance a transfer is compared with), ``eval.json`` (per-episode m
 ``progress.csv`` (the learning curve) and ``run_info.json`` (commit and wall time). Rows gather
 the jobs of every seed.
 
+Curves are drawn one panel per reward: rows of mode ``recovery_residual`` were trained on Eq. 15,
+not on the task's reward, and get a panel of their own.
+
 Performance is the mean of the row's metric over every evaluation episode of every seed; its 95%
 interval is a two-level bootstrap (seeds resampled, then episodes within each seed), so it holds
 both the seed-to-seed and the episode-to-episode spread.
@@ -28,6 +31,8 @@ from omegaconf import OmegaConf
 
 ROW_FIELDS = ("name", "case", "config", "training", "metric", "paper", "kept_of", "order")
 BOOTSTRAP_SAMPLES = 2000
+DEFAULT_FIGURE = "task reward"
+REWARD_PANELS = {"recovery_residual": "Eq. 15 residual reward"}
 
 
 class ReportError(ValueError):
@@ -57,6 +62,7 @@ def _load_job(folder: str) -> dict[str, Any] | None:
     info_path = os.path.join(folder, "run_info.json")
     info = json.load(open(info_path)) if os.path.isfile(info_path) else {}
     return {"folder": folder, "row": row, "seed": config.get("env", {}).get("seed"),
+            "mode": config.get("mode", {}).get("name"),
             "episodes": np.asarray(evaluation[kind][name], dtype=np.float64), "info": info,
             "curve": _read_curve(os.path.join(folder, "progress.csv"))}
 
@@ -133,21 +139,25 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 5), dpi=110)
+    panels = collections.OrderedDict()
     for r in rows:
-        curves = [job["curve"] for job in r["jobs"] if job["curve"] is not None and len(job["curve"][0])]
-        if not curves:
-            continue
-        grid = np.unique(np.concatenate([frames for frames, _ in curves]))
-        values = np.stack([np.interp(grid, frames, returns) for frames, returns in curves])
-        label = f"{r['row']['case']} ({r['row']['config']}, {r['row']['training']})"
-        line, = ax.plot(grid, values.mean(axis=0), label=label)
-        ax.fill_between(grid, values.min(axis=0), values.max(axis=0), color=line.get_color(), alpha=0.2)
-    ax.set_xlabel("frames")
-    ax.set_ylabel("mean episode return")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+        panels.setdefault(REWARD_PANELS.get(r["jobs"][0]["mode"], DEFAULT_FIGURE), []).append(r)
+    fig, axes = plt.subplots(1, len(panels), figsize=(8 * len(panels), 5), dpi=110, squeeze=False)
+    for ax, (panel, panel_rows) in zip(axes[0], panels.items()):
+        for r in panel_rows:
+            curves = [job["curve"] for job in r["jobs"] if job["curve"] is not None and len(job["curve"][0])]
+            if not curves:
+                continue
+            grid = np.unique(np.concatenate([frames for frames, _ in curves]))
+            values = np.stack([np.interp(grid, frames, returns) for frames, returns in curves])
+            label = f"{r['row']['case']} ({r['row']['config']}, {r['row']['training']})"
+            line, = ax.plot(grid, values.mean(axis=0), label=label)
+            ax.fill_between(grid, values.min(axis=0), values.max(axis=0), color=line.get_color(), alpha=0.2)
+        ax.set_xlabel("frames")
+        ax.set_ylabel(f"mean episode return ({panel})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
     fig.tight_layout()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path)

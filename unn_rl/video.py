@@ -10,7 +10,7 @@ from unn_rl.rendering import render_frames, scene_camera, write_gif
 
 
 def record_rollout(env: UNNEnv, policy: TensorDictModule, path: str, steps: int, every: int = 2,
-                   azimuth: float = 150.0, elevation: float = -15.0) -> str:
+                   azimuth: float = 70.0, elevation: float = -15.0) -> str:
     """Runs ``policy`` for ``steps`` policy steps on simulation 0 of ``env`` and writes a GIF.
 
     Episodes that end are reset and the recording goes on, so a video shows several episodes.
