@@ -68,7 +68,7 @@ def _commit() -> str:
 
 
 def _now() -> str:
-    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    return datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
 
 
 @hydra.main(config_path="conf", config_name="config", version_base="1.3")

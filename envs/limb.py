@@ -37,7 +37,7 @@ class Limb:
     action_scale: np.ndarray
 
     @classmethod
-    def from_model(cls, name: str, robot: AttachedRobot, model: mujoco.MjModel) -> "Limb":
+    def from_model(cls, name: str, robot: AttachedRobot, model: mujoco.MjModel) -> Limb:
         """Locates an attached robot's joints and actuators in a compiled model."""
         chain = KinematicChain(model, robot.name(EFFECTOR_SITE))
         own = [j for j in chain.joint_names if j.startswith(robot.prefix)]

@@ -76,7 +76,7 @@ class GaussianMLP(nn.Module):
         return {"class": "GaussianMLP", "in_dims": list(self.in_dims), "out_dim": self.out_dim,
                 "hidden": list(self.hidden), "activation": self.activation, "prior": self.prior_kind}
 
-    def attach_prior(self, prior: nn.Module) -> "GaussianMLP":
+    def attach_prior(self, prior: nn.Module) -> GaussianMLP:
         """Gives the network its prior module (taking the network's inputs, returning actions in [-1, 1])."""
         if self.prior_kind is None:
             raise ValueError("this network was built without a prior")

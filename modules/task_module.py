@@ -7,7 +7,7 @@ observation and commands, which is what lets it move between robots.
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from unn_rl import keys
 from unn_rl.contract import StageContract

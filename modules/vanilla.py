@@ -3,7 +3,7 @@ the full observation (every limb's joint state and the task observation) to ever
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from unn_rl import keys
 from unn_rl.modules.networks import GaussianMLP

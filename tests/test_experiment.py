@@ -8,7 +8,8 @@ import sys
 
 import pytest
 
-from unn_rl.report import ReportError, load_rows, main as report_main
+from unn_rl.report import ReportError, load_rows
+from unn_rl.report import main as report_main
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TINY = ["env.batch_size=8", "env.nthread=1", "ppo.frames_per_batch=64", "ppo.minibatch_size=32", "ppo.epochs=1",

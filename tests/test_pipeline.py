@@ -3,9 +3,9 @@ import pytest
 import torch
 from tensordict import TensorDict
 from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.modules import ValueOperator
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
-from torchrl.modules import ValueOperator
 
 from unn_rl import keys
 from unn_rl.contract import ContractError
@@ -174,8 +174,8 @@ def test_swapping_robot_modules_keeps_task_module_bit_identical(tmp_path):
     kuka, blue = make_env({"arm": "kuka"}), make_env({"arm": "berkeley_blue"})
     task = make_task_network(1, 7)
     before = {k: v.clone() for k, v in task.state_dict().items()}
-    make_unn_pipeline([make_limb_modules(l) for l in kuka.limbs], task, trained=None)
-    on_blue = make_unn_pipeline([make_limb_modules(l) for l in blue.limbs], task, trained="output")
+    make_unn_pipeline([make_limb_modules(limb) for limb in kuka.limbs], task, trained=None)
+    on_blue = make_unn_pipeline([make_limb_modules(limb) for limb in blue.limbs], task, trained="output")
     rollout = blue.rollout(4, on_blue)
     assert rollout["arm", "action"].shape == (BATCH, 4, 5)
     assert all(torch.equal(before[k], v) for k, v in task.state_dict().items())

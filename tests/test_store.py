@@ -10,7 +10,14 @@ from unn_rl import keys
 from unn_rl.contract import ContractError, StageContract
 from unn_rl.modules.networks import GaussianMLP
 from unn_rl.store import (
-    PRETRAINED_DIR, StoreError, list_modules, load_module, main, read_module, save_module, update_evaluation,
+    PRETRAINED_DIR,
+    StoreError,
+    list_modules,
+    load_module,
+    main,
+    read_module,
+    save_module,
+    update_evaluation,
 )
 
 

@@ -12,8 +12,8 @@ import time
 
 import pytest
 
-from unn_rl.envs.tasks.reacher import Reacher
 from unn_rl.checkpoint import CheckpointError, load_checkpoint, load_latest_checkpoint
+from unn_rl.envs.tasks.reacher import Reacher
 from unn_rl.store import read_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -14,11 +14,11 @@ def _extend_path_for_source_tree() -> None:
     # checkout without installing, they sit beside this folder: let the import system find
     # unn_rl.envs, unn_rl.modules and unn_rl.conf there.
     root = _os.path.dirname(_os.path.dirname(_os.path.abspath(__file__)))
-    if _os.path.isfile(_os.path.join(root, "setup.cfg")) and _os.path.isfile(
+    source_tree = _os.path.isfile(_os.path.join(root, "setup.cfg")) and _os.path.isfile(
         _os.path.join(root, "envs", "__init__.py")
-    ):
-        if root not in __path__:
-            __path__.append(root)
+    )
+    if source_tree and root not in __path__:
+        __path__.append(root)
 
 
 _extend_path_for_source_tree()

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import os
 import tempfile
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 
 def atomic_write(path: str, write: Callable[[Any], None], mode: str = "wb", keep_previous: str | None = None) -> None:

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import dataclasses
 import os
-from typing import Any, Optional, TypeVar
+from typing import Any, TypeVar
 
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
+
 
 class ConfigError(ValueError):
     """A config entry with an unknown key or a wrong value; the message names the entry."""
@@ -103,8 +104,8 @@ class WandbConfig:
     enabled: bool = True
     mode: str = "offline"
     project: str = "unn_rl"
-    entity: Optional[str] = None
-    group: Optional[str] = None
+    entity: str | None = None
+    group: str | None = None
     tags: list[str] = dataclasses.field(default_factory=list)
 
 

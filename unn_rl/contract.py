@@ -58,14 +58,14 @@ class StageContract:
         return out
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "StageContract":
+    def from_dict(cls, data: dict[str, Any]) -> StageContract:
         """Inverse of :meth:`to_dict`."""
         data = dict(data)
         data["in_keys"] = tuple((_key_from_str(k), tuple(s)) for k, s in data["in_keys"])
         data["out_keys"] = tuple((_key_from_str(k), tuple(s)) for k, s in data["out_keys"])
         return cls(**data)
 
-    def check_fits(self, expected: "StageContract", what: str = "module") -> None:
+    def check_fits(self, expected: StageContract, what: str = "module") -> None:
         """Raises :class:`ContractError` unless this contract can stand where ``expected`` is asked for.
 
         Args:

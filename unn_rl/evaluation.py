@@ -1,7 +1,8 @@
 """Evaluation: a policy's task metrics over N episodes, deterministic actions."""
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import torch

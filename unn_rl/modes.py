@@ -28,7 +28,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from typing import Callable, Optional
+from collections.abc import Callable
 
 import torch
 from tensordict import TensorDictBase
@@ -71,7 +71,7 @@ class PrimitiveMode:
     tracking_weight: float = 1.0
     alpha: float = 50.0
     angular_weight: float = 0.25
-    output_prior: Optional[str] = "dls"
+    output_prior: str | None = "dls"
 
     def __post_init__(self):
         _check_prior(self.output_prior)
@@ -88,7 +88,7 @@ class VanillaMode:
     name: str = "ppo"
 
 
-def _check_prior(prior: Optional[str]) -> None:
+def _check_prior(prior: str | None) -> None:
     check_field(prior in PRIORS, "output_prior", f"must be one of {list(PRIORS)}, got {prior!r}")
 
 
@@ -97,7 +97,7 @@ def _check_source(source: str) -> None:
                 f"must be one of {list(OUTPUT_SOURCES)} or a folder of stored modules, got {source!r}")
 
 
-def _check_file(path: Optional[str], field: str) -> None:
+def _check_file(path: str | None, field: str) -> None:
     check_field(bool(path), field, "is required: the path of a stored module (.unnmod)")
     check_field(os.path.isfile(path), field, f"no such file {path!r}")
 
@@ -148,7 +148,7 @@ class UNNTransferMode:
     """
 
     name: str = "unn_transfer"
-    task_module: Optional[str] = None
+    task_module: str | None = None
     output_modules: str = "pretrained"
     finetune_fraction: float = 0.0
     original_frames: int = 1_000_000
@@ -173,7 +173,7 @@ class PPOTransferMode:
     """
 
     name: str = "ppo_transfer"
-    vanilla_module: Optional[str] = None
+    vanilla_module: str | None = None
     finetune_fraction: float = 1.0
     original_frames: int = 1_000_000
 
@@ -194,10 +194,10 @@ class RecoveryMode:
     """
 
     name: str = "recovery_classic"
-    task_module: Optional[str] = None
+    task_module: str | None = None
     alpha: float = 50.0
     angular_weight: float = 0.1
-    output_prior: Optional[str] = "dls"
+    output_prior: str | None = "dls"
 
     def __post_init__(self):
         _check_prior(self.output_prior)
@@ -243,9 +243,9 @@ class ModePolicy:
     stage: str
     trainable: list[torch.nn.Parameter]
     stored: list[StoredStage]
-    train_frames: Optional[int] = None
+    train_frames: int | None = None
     zero_shot: bool = False
-    batch_transform: Optional[Callable[[TensorDictBase], TensorDictBase]] = None
+    batch_transform: Callable[[TensorDictBase], TensorDictBase] | None = None
 
 
 def robot_output_contract(limb, robot: str, control_rate: float) -> StageContract:

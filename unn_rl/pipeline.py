@@ -10,7 +10,7 @@ log-prob) leave the pipeline unless ``keep_intermediate`` is set.
 from __future__ import annotations
 
 import dataclasses
-from typing import Sequence
+from collections.abc import Sequence
 
 from tensordict.nn import ProbabilisticTensorDictSequential, TensorDictModule, TensorDictSequential
 from tensordict.utils import NestedKey

@@ -23,7 +23,8 @@ import math
 import os
 import time
 import warnings
-from typing import Any, Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 import torch
@@ -40,7 +41,12 @@ from torchrl.objectives.value import GAE
 from unn_rl import keys
 from unn_rl.atomic import remove_stale_temporaries
 from unn_rl.checkpoint import (
-    CHECKPOINT, CHECKPOINT_FORMAT, CHECKPOINT_VERSION, get_rng_states, load_latest_checkpoint, save_checkpoint,
+    CHECKPOINT,
+    CHECKPOINT_FORMAT,
+    CHECKPOINT_VERSION,
+    get_rng_states,
+    load_latest_checkpoint,
+    save_checkpoint,
     set_rng_states,
 )
 from unn_rl.config import ConfigError, PPOConfig

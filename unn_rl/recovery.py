@@ -10,7 +10,7 @@ how well it realised the command it was given.
 """
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import torch
 from tensordict import TensorDictBase

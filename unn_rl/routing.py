@@ -8,7 +8,7 @@ PPO needs), and the router copies slices of the flat vector to the per-limb keys
 """
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import torch
 from tensordict.nn import ProbabilisticTensorDictModule, TensorDictModule

@@ -39,12 +39,11 @@ import zipfile
 from typing import Any
 
 import torch
-
-from unn_rl.atomic import atomic_write
 from torch import nn
 
 import unn_rl
 import unn_rl.modules
+from unn_rl.atomic import atomic_write
 from unn_rl.contract import ContractError, StageContract
 from unn_rl.modules.networks import build_network
 
@@ -129,7 +128,7 @@ def _plain(value: Any, where: str) -> Any:
 
 
 def _now() -> str:
-    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    return datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
 
 
 def _checksum(payload: dict[str, Any]) -> str:

@@ -9,7 +9,7 @@ is reported so it can be logged.
 from __future__ import annotations
 
 import abc
-from typing import Mapping
+from collections.abc import Mapping
 
 import mujoco
 import numpy as np

@@ -1,8 +1,9 @@
 """Reacher, the primitive task that trains a robot's output module (paper 3.2), in 3-D.
 
 One limb (``"arm"``) by default; several limbs (each its own target, placed ``spacing`` apart
-along y) give the same task for multi-limb pipelines. Each episode draws a target pose that the robot can reach (the FK of random joint positions
-within ``target_range`` of the limits, above ``min_target_height``) and solves the reference
+along y) give the same task for multi-limb pipelines. Each episode draws a target pose that the
+robot can reach (the FK of random joint positions within ``target_range`` of the limits, above
+``min_target_height``) and solves the reference
 configuration q_r for it with :func:`unn_rl.envs.ik.solve_ik`, biased towards the robot's
 ``posture`` (the paper's pole target). The arm starts at home or, with probability
 ``random_start``, at random joint positions.
@@ -20,9 +21,8 @@ Metrics (averaged over limbs): ``position_error`` (m) and ``orientation_error`` 
 """
 from __future__ import annotations
 
-from typing import Mapping, Sequence
-
 import copy
+from collections.abc import Mapping, Sequence
 
 import mujoco
 import numpy as np
