@@ -275,3 +275,32 @@ def test_two_job_joblib_multirun(tmp_path):
     for job in ("0", "1"):
         with open(sweep / job / "eval.json") as f:
             assert json.load(f)["episodes"] == 4
+
+
+def test_killed_at_five_random_points_every_step_logged_once(tmp_path):
+    """SIGKILL at 5 random points, resuming each time: the final CSV has every step exactly once."""
+    import random
+
+    run_dir, batches = tmp_path / "run", 30
+    overrides = ["mode=ppo", "logger=csv", f"ppo.total_frames={batches * FRAMES_PER_BATCH}", "ppo.checkpoint_every=1"]
+    csv_path = run_dir / "progress.csv"
+    rng = random.Random(5)
+    kills = 0
+    for target in sorted(rng.sample(range(2, batches - 2), 5)):
+        proc = subprocess.Popen(_command(run_dir, *overrides), cwd=ROOT, env=_env(tmp_path),
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.monotonic() + 90
+        while len(_rows(csv_path)) < target and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGKILL)
+            kills += 1
+        proc.wait(timeout=30)
+    assert kills >= 3  # most kills must land mid-run for the test to mean anything
+    result = _run(tmp_path, run_dir, *overrides)
+    assert result.returncode == 0, result.stderr[-3000:]
+    frames = [int(r["frames"]) for r in _rows(csv_path)]
+    assert frames == [FRAMES_PER_BATCH * (i + 1) for i in range(batches)]
+    final = load_checkpoint(str(run_dir / "checkpoint.pt"))
+    assert final["frames"] == batches * FRAMES_PER_BATCH
+    print(f"killed {kills} times at random points; the CSV has each of {batches} steps once")
