@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import datetime
+import functools
 import json
 import logging
 import os
@@ -102,8 +103,11 @@ def main(cfg: DictConfig) -> None:
         logger = make_run_logger(run_dir, settings.logger, exp_name=os.path.basename(os.path.abspath(run_dir)),
                                  config=config)
         try:
+            factories = [functools.partial(make_env, settings, settings.env.batch_size, settings.env.seed + 7919 * (i + 1))
+                         for i in range(ppo.collector_workers)]
             result = train(env, policy.actor, critic, policy.stage, policy.trainable, ppo, run_dir, logger,
-                           resume=settings.run.resume, batch_transform=policy.batch_transform)
+                           resume=settings.run.resume, batch_transform=policy.batch_transform,
+                           env_factories=factories)
         finally:
             logger.close()
         log.info("trained %d frames in %d batches (%.0f frames/s%s)", result["frames"], result["batches"],

@@ -304,3 +304,12 @@ def test_killed_at_five_random_points_every_step_logged_once(tmp_path):
     final = load_checkpoint(str(run_dir / "checkpoint.pt"))
     assert final["frames"] == batches * FRAMES_PER_BATCH
     print(f"killed {kills} times at random points; the CSV has each of {batches} steps once")
+
+
+def test_multi_process_collector_switch(tmp_path):
+    run_dir = tmp_path / "run"
+    result = _run(tmp_path, run_dir, "mode=ppo", "logger=csv", "ppo.collector_workers=2", "ppo.frames_per_batch=128",
+                  f"ppo.total_frames={3 * 128}", "eval.video=false")
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert [int(r["frames"]) for r in _rows(run_dir / "progress.csv")] == [128, 256, 384]
+    assert load_checkpoint(str(run_dir / "checkpoint.pt"))["frames"] == 384

@@ -52,6 +52,9 @@ class PPOConfig:
         normalize_advantage: standardise advantages per minibatch.
         critic_hidden: hidden layer sizes of the critic MLP (tanh).
         checkpoint_every: batches between checkpoints (one is also written at the end).
+        collector_workers: 0 collects in this process; n >= 1 uses TorchRL's MultiSyncCollector
+            with n worker processes, each stepping its own batched env (one large run on more
+            cores). frames_per_batch must then be a multiple of n x env.batch_size.
     """
 
     total_frames: int = 1_000_000
@@ -69,6 +72,7 @@ class PPOConfig:
     normalize_advantage: bool = True
     critic_hidden: list[int] = dataclasses.field(default_factory=lambda: [64, 64])
     checkpoint_every: int = 10
+    collector_workers: int = 0
 
     def __post_init__(self):
         for name in ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"):
@@ -81,6 +85,7 @@ class PPOConfig:
             check_field(0 <= getattr(self, name) <= 1, name, f"must be in [0, 1], got {getattr(self, name)}")
         for name in ("entropy_coef", "critic_coef"):
             check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
+        check_field(self.collector_workers >= 0, "collector_workers", f"must be >= 0, got {self.collector_workers}")
         check_field(len(self.critic_hidden) > 0 and all(h >= 1 for h in self.critic_hidden), "critic_hidden",
                     f"needs one or more positive layer sizes, got {list(self.critic_hidden)}")
 

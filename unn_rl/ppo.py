@@ -30,7 +30,7 @@ import numpy as np
 import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule
-from torchrl.collectors import Collector
+from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 from torchrl.envs import EnvBase
@@ -149,6 +149,7 @@ def train(
     *,
     resume: bool = True,
     batch_transform: Callable[[TensorDictBase], TensorDictBase] | None = None,
+    env_factories: Sequence[Callable[[], EnvBase]] | None = None,
 ) -> dict[str, Any]:
     """Trains ``actor`` with PPO, checkpointing to and resuming from ``run_dir/checkpoint.pt``.
 
@@ -165,12 +166,19 @@ def train(
         resume: continue from the checkpoint in ``run_dir`` if there is one.
         batch_transform: applied to each collected batch before anything else (e.g. a reward
             that replaces the env's, as residual recovery's).
+        env_factories: one env constructor per collector worker (``cfg.collector_workers``
+            of them), each with its own seed; unused when collecting in this process. The
+            workers' env generators are not checkpointed: a resumed multi-worker run draws new
+            episodes from their seeds.
 
     Returns:
         ``frames``, ``batches``, ``resumed_from`` (frames, or None), ``frames_per_s`` (this
         process's mean) and the ``checkpoint`` and ``csv`` paths.
     """
-    n_sims = env.batch_size[0] if len(env.batch_size) else 1
+    workers = cfg.collector_workers
+    if workers and (env_factories is None or len(env_factories) != workers):
+        raise ConfigError(f"invalid config ppo.collector_workers: {workers} workers need {workers} env factories")
+    n_sims = (env.batch_size[0] if len(env.batch_size) else 1) * max(1, workers)
     if cfg.frames_per_batch % n_sims:
         raise ConfigError(f"invalid config ppo.frames_per_batch: {cfg.frames_per_batch} is not a multiple of "
                           f"the env's batch size {n_sims} (env.batch_size)")
@@ -213,9 +221,16 @@ def train(
 
     # The pipelines are feed-forward: they need none of the env transforms (InitTracker, primers)
     # the collector would otherwise look for and warn about.
-    collector = Collector(env, actor, frames_per_batch=cfg.frames_per_batch,
-                          total_frames=remaining_batches * cfg.frames_per_batch, device="cpu", storing_device="cpu",
-                          auto_register_policy_transforms=False)
+    total = remaining_batches * cfg.frames_per_batch
+    if workers:
+        # Each worker's batch is concatenated along the simulations (cat_results=0): the batch
+        # stays (simulations, time), as with one process.
+        collector = MultiSyncCollector(list(env_factories), actor, frames_per_batch=cfg.frames_per_batch,
+                                       total_frames=total, device="cpu", storing_device="cpu", cat_results=0,
+                                       auto_register_policy_transforms=False)
+    else:
+        collector = Collector(env, actor, frames_per_batch=cfg.frames_per_batch, total_frames=total, device="cpu",
+                              storing_device="cpu", auto_register_policy_transforms=False)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     episodes = EpisodeTracker(n_sims)
@@ -281,7 +296,7 @@ def train(
                 t_batch = time.perf_counter()
     finally:
         bar.close()
-        collector.shutdown(close_env=False)
+        collector.shutdown(close_env=bool(workers))  # the workers' envs are the collector's own
     process_fps = (frames - start_frames) / max(time.perf_counter() - t_process, 1e-9)
     return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": process_fps,
             "checkpoint": ckpt_path, "csv": logger.csv_path}
