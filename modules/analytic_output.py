@@ -131,12 +131,18 @@ class AnalyticOutputModule(torch.nn.Module):
             gram = jac @ jac.transpose(-1, -2)
         # sigma_min^2 from the Gram matrix; held joints count as sigma = 1, which the threshold
         # (well below 1) ignores. Clamped: eigvalsh may return -1e-17 at a singularity.
-        sigma_min = torch.linalg.eigvalsh(gram)[..., 0].clamp_min(0.0).sqrt()
         if self.singular_threshold > 0:
-            ratio = (sigma_min / self.singular_threshold).clamp(max=1.0)
+            # Where G - threshold^2 I is positive definite, sigma_min is above the threshold and
+            # the damping is 0: a cheap Cholesky test spares the eigenvalues of most poses.
+            eye = torch.eye(gram.shape[-1], dtype=gram.dtype, device=gram.device)
+            near = torch.linalg.cholesky_ex(gram - self.singular_threshold**2 * eye).info != 0
+            ratio = torch.ones(gram.shape[:-2], dtype=gram.dtype, device=gram.device)
+            if near.any():
+                sigma_min = torch.linalg.eigvalsh(gram[near])[..., 0].clamp_min(0.0).sqrt()
+                ratio = ratio.masked_scatter(near, (sigma_min / self.singular_threshold).clamp(max=1.0))
             damping_sq = self.damping**2 * (1.0 - ratio**2)
         else:
-            damping_sq = torch.full_like(sigma_min, self.damping**2)
+            damping_sq = torch.full(gram.shape[:-2], self.damping**2, dtype=gram.dtype, device=gram.device)
         # A floor of eps, not 0: the system stays regular under rounding at sigma_min ~ threshold.
         damping_sq = damping_sq.clamp_min(torch.finfo(jac.dtype).eps)[..., None, None]
         if self.nv <= 6:
