@@ -26,6 +26,13 @@ class _FieldError(ValueError):
         self.field, self.text = field, text
 
 
+def check_at_least_one(section: Any, names: tuple[str, ...]) -> None:
+    """Raises the error of :func:`check_field` for the first of ``names`` below 1 in ``section``."""
+    for name in names:
+        value = getattr(section, name)
+        check_field(value >= 1, name, f"must be >= 1, got {value}")
+
+
 def check_field(ok: bool, field: str, text: str) -> None:
     """Raises the error :func:`load_section` reports as ``section.field: text`` unless ``ok``."""
     if not ok:
@@ -75,8 +82,7 @@ class PPOConfig:
     collector_workers: int = 0
 
     def __post_init__(self):
-        for name in ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"):
-            check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+        check_at_least_one(self, ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"))
         check_field(self.minibatch_size <= self.frames_per_batch, "minibatch_size",
                     f"{self.minibatch_size} is larger than frames_per_batch {self.frames_per_batch}")
         for name in ("lr", "clip_epsilon", "max_grad_norm"):
@@ -175,8 +181,7 @@ class EnvConfig:
     seed: int = 0
 
     def __post_init__(self):
-        for name in ("batch_size", "substeps", "nthread"):
-            check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+        check_at_least_one(self, ("batch_size", "substeps", "nthread"))
 
 
 @dataclasses.dataclass
@@ -190,8 +195,7 @@ class EvalConfig:
     video_steps: int = 250
 
     def __post_init__(self):
-        for name in ("episodes", "batch_size", "video_steps"):
-            check_field(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+        check_at_least_one(self, ("episodes", "batch_size", "video_steps"))
 
 
 @dataclasses.dataclass
