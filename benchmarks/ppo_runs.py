@@ -47,8 +47,8 @@ def table1_ppo_settings(frames: int) -> PPOConfig:
 def tennis_unn_ppo(frames: int, batch: int) -> dict:
     """Trains the Tennis UNN for ``frames`` frames; returns frames/s (collection plus optimisation)."""
     env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=batch, substeps=4, nthread=2)
-    policy = make_mode_policy(UNNMode(), env, table1_ppo_settings(frames).frames_per_batch)
     ppo = table1_ppo_settings(frames)
+    policy = make_mode_policy(UNNMode(), env, ppo.frames_per_batch)
     critic = make_value_network(env, ppo.critic_hidden)
     with tempfile.TemporaryDirectory() as run_dir:
         logger = make_run_logger(run_dir, LoggerConfig(progress_bar=False, wandb=WandbConfig(enabled=False)), "bench")

@@ -13,7 +13,8 @@ from unn_rl import keys
 from unn_rl.envs.unn_env import INFO
 
 
-def _mean(values: Sequence[float]) -> float:
+def mean_or_nan(values: Sequence[float]) -> float:
+    """The mean of ``values``, NaN when there are none (a batch in which no episode ended)."""
     return float(np.mean(values)) if len(values) else float("nan")
 
 
@@ -60,7 +61,7 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
             for name in names:
                 sums[name][done] = 0.0
             td = root
-    mean = {"return": _mean(out["return"]), "length": _mean(out["length"])}
+    mean = {"return": mean_or_nan(out["return"]), "length": mean_or_nan(out["length"])}
     for kind in ("sum", "final"):
-        mean.update({f"{kind}/{name}": _mean(values) for name, values in out[kind].items()})
+        mean.update({f"{kind}/{name}": mean_or_nan(values) for name, values in out[kind].items()})
     return {"episodes": len(out["return"]), **out, "mean": mean}

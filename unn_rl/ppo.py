@@ -26,7 +26,6 @@ import warnings
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
-import numpy as np
 import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule
@@ -51,6 +50,7 @@ from unn_rl.checkpoint import (
 )
 from unn_rl.config import ConfigError, PPOConfig
 from unn_rl.envs.unn_env import INFO
+from unn_rl.evaluation import mean_or_nan
 from unn_rl.modules.vanilla import vanilla_in_keys
 from unn_rl.pipeline import ppo_keys
 from unn_rl.run_logging import RunLogger
@@ -131,10 +131,6 @@ class EpisodeTracker:
                 self.returns[ended] = 0.0
                 self.lengths[ended] = 0
         return returns, lengths
-
-
-def _mean(values: Sequence[float]) -> float:
-    return float(np.mean(values)) if len(values) else float("nan")
 
 
 def train(
@@ -279,14 +275,14 @@ def train(
                 now = time.perf_counter()
                 elapsed += now - t_batch
                 if returns:
-                    last_return = _mean(returns)
+                    last_return = mean_or_nan(returns)
                 row = {
                     "batch": batches, "frames": frames, "time_s": round(elapsed, 3),
                     "frames_per_s": round(data.numel() / (now - t_batch), 2),
-                    "episode_return": _mean(returns), "episode_length": _mean(lengths), "episodes": len(returns),
+                    "episode_return": mean_or_nan(returns), "episode_length": mean_or_nan(lengths), "episodes": len(returns),
                     "lr": lr,
                     **{f"info/{name}": data["next", INFO, name].float().mean().item() for name in info_names},
-                    **{f"loss/{name}": _mean(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
+                    **{f"loss/{name}": mean_or_nan(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
                 }
                 logger.log(row)
                 if batches % cfg.checkpoint_every == 0 or frames >= cfg.total_frames:

@@ -30,7 +30,7 @@ import torch
 
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.physics import BatchedPhysics
-from unn_rl.envs.robot_builder import EFFECTOR_SITE, WORLD_CONAFFINITY, WORLD_CONTYPE
+from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
 from unn_rl.envs.robot_config import EffectorConfig, RobotConfig
 from unn_rl.envs.tasks.base import Task
 
@@ -196,7 +196,3 @@ class Tennis(Task):
         pos, _ = self.ball(physics)
         return (pos[:, 2] < self.min_height) | (np.abs(pos[:, 1]) > self.court_halfwidth) | (pos[:, 0] < -1.0)
 
-
-def effector_site(limb: str = LIMB) -> str:
-    """The MJCF name of the paddle's effector site."""
-    return f"{limb}/{EFFECTOR_SITE}"
