@@ -45,6 +45,8 @@ class Task(abc.ABC):
     reward_term_names: tuple[str, ...] = ()
     #: names of the per-step evaluation metrics (summed over an episode).
     metric_names: tuple[str, ...] = ()
+    #: the body a rollout video's camera follows, for robots that travel; a fixed camera when None.
+    camera_body: str | None = None
 
     def __init__(self, robots: Mapping[str, RobotConfig], reward_weights: Mapping[str, float], time_limit: int):
         if set(robots) != set(self.limb_kinds):

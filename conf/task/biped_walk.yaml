@@ -1,0 +1,15 @@
+# Biped Walk (unn_rl.envs.tasks.biped_walk.BipedWalk): every key but `name` is one of its arguments.
+# Legs: robot=leg_type1 on both, +robot@limbs.right=leg_type2 for the mixed biped.
+name: biped_walk
+time_limit: 1000              # policy steps (20 s at 50 Hz)
+reward_weights: {forward: 1.0, lateral: 1.0, height: 1.0}  # Eqs. 10-13
+# Start stance bias, the same knee-back semi-folded postures the leg output modules were trained
+# towards (scripts/train_pretrained.sh).
+posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}
+stance_depth: 0.8             # foot start depth under the hip, fraction of the leg's reach
+hip_width: 0.12               # m
+pelvis_size: [0.08, 0.16, 0.04]  # m, half length, width, height
+pelvis_mass: 4.0              # kg
+fall_fraction: 0.6            # the episode ends below this fraction of the start height
+platform_halfwidth: 1.0       # m: leaving |y| < this ends the episode
+reset_noise: 0.05             # rad, uniform noise on the stance joint positions

@@ -1,0 +1,196 @@
+"""Biped Walk (paper 3.6): a pelvis on two legs walks along a platform, forward along +x.
+
+The pelvis is a free body; each leg (any leg robot, the two may differ) hangs from a hip site under
+it and is its own limb, so its effector state and command are expressed in the pelvis frame, as on
+the Reacher the leg modules were trained on. One task module sets both feet's commands (Fig. 5).
+
+Episode start: the pelvis level at the origin, each leg in its stance: the foot ``stance_depth``
+(a fraction of the leg's reach) straight under the hip, solved by IK biased towards the leg's
+``posture`` (the knee-back, semi-folded bias of paper 4.2), plus uniform joint noise; the pelvis
+height puts the lower foot on the floor. The episode terminates when the pelvis falls below
+``fall_fraction`` of its start height or leaves the platform (|y| > ``platform_halfwidth``).
+
+Task observation (11-D, world frame, paper 3.6): pelvis position relative to the centre of mass
+(3), pelvis linear velocity (3), pelvis angular velocity (3), pelvis height above the floor (1),
+pelvis lateral offset from the platform's axis (1).
+
+Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0), ``lateral`` = exp(-|P_l|), ``height`` =
+exp(-|P_v - P_v0|) with P_v0 the start height. Metric: ``distance``, the pelvis's forward
+displacement over the step (m); summed over an episode it is the distance walked.
+"""
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+
+import mujoco
+import numpy as np
+import torch
+
+from unn_rl.envs.arena import attach_robot, make_arena_spec
+from unn_rl.envs.ik import solve_ik
+from unn_rl.envs.physics import BatchedPhysics
+from unn_rl.envs.robot_builder import EFFECTOR_SITE, ROBOT_CONAFFINITY, ROBOT_CONTYPE
+from unn_rl.envs.robot_config import RobotConfig
+from unn_rl.envs.tasks.base import Task
+from unn_rl.modules.kinematics import KinematicChain
+from unn_rl.modules.rotations import quat_to_matrix
+
+LIMBS = ("left", "right")
+PELVIS = "pelvis"
+_ORIGIN_SITE = "com_origin"  # a site at the origin of every massive leg body, for the centre of mass
+
+
+class BipedWalk(Task):
+    """Walk forward on two legs.
+
+    Args:
+        robots: ``{"left": config, "right": config}``, leg robots.
+        reward_weights: weights of ``forward``, ``lateral`` and ``height``.
+        time_limit: episode length in policy steps.
+        posture: robot name to its preferred joint positions (radians), one per joint; straight
+            (zeros) for a robot not given.
+        stance_depth: the foot's start depth under the hip, as a fraction of the leg's reach.
+        hip_width: lateral distance (m) of each hip from the pelvis centre.
+        pelvis_size: half-sizes (m) of the pelvis box: length, width, height.
+        pelvis_mass: kg.
+        fall_fraction: the episode ends when the pelvis is below this fraction of its start height.
+        platform_halfwidth: the episode ends when the pelvis leaves |y| < this (m).
+        reset_noise: half-range (rad) of the uniform noise added to the stance joint positions.
+    """
+
+    name = "biped_walk"
+    limb_kinds = {limb: ("leg",) for limb in LIMBS}
+    default_limbs = LIMBS
+    task_obs_dim = 11
+    reward_term_names = ("forward", "lateral", "height")
+    metric_names = ("distance",)
+    camera_body = PELVIS
+
+    def __init__(
+        self,
+        robots: Mapping[str, RobotConfig],
+        reward_weights: Mapping[str, float] | None = None,
+        time_limit: int = 1000,
+        posture: Mapping[str, Sequence[float]] | None = None,
+        stance_depth: float = 0.8,
+        hip_width: float = 0.12,
+        pelvis_size: Sequence[float] = (0.08, 0.16, 0.04),
+        pelvis_mass: float = 4.0,
+        fall_fraction: float = 0.6,
+        platform_halfwidth: float = 1.0,
+        reset_noise: float = 0.05,
+    ):
+        super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
+        posture = dict(posture or {})
+        self.postures = {}
+        for limb, config in self.robots.items():
+            value = np.asarray(posture.get(config.name, np.zeros(config.dof)), dtype=np.float64)
+            if value.shape != (config.dof,):
+                raise ValueError(f"biped_walk posture for robot {config.name!r} needs {config.dof} values, "
+                                 f"got {value.tolist()}")
+            self.postures[limb] = value
+        if not 0 < stance_depth < 1:
+            raise ValueError(f"biped_walk stance_depth must be in (0, 1) (a fraction of the reach), got {stance_depth}")
+        if not 0 < fall_fraction < 1:
+            raise ValueError(f"biped_walk fall_fraction must be in (0, 1), got {fall_fraction}")
+        self.stance_depth, self.hip_width = stance_depth, hip_width
+        self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
+        self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
+
+    def build_arena(self):
+        arena = make_arena_spec(name="biped_walk", robots_touch_floor=True)
+        # The platform: a long strip along +x (the plane collides everywhere; its size is what is drawn).
+        arena.geom("floor").size = [100.0, self.platform_halfwidth, 0.1]
+        pelvis = arena.worldbody.add_body(name=PELVIS, pos=[0, 0, 1.0])
+        pelvis.add_freejoint(name=PELVIS)
+        pelvis.add_geom(name=PELVIS, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(self.pelvis_size),
+                        mass=self.pelvis_mass, rgba=[0.35, 0.35, 0.4, 1], contype=ROBOT_CONTYPE,
+                        conaffinity=ROBOT_CONAFFINITY)
+        robots = {}
+        for limb, side in zip(LIMBS, (1.0, -1.0)):
+            pelvis.add_site(name=f"{limb}_hip", pos=[0, side * self.hip_width, -self.pelvis_size[2]], size=[0.01, 0, 0])
+            robots[limb] = attach_robot(arena, self.robots[limb], f"{limb}/", mount=f"{limb}_hip")
+        for body in arena.bodies:
+            if body.name.startswith(tuple(f"{limb}/" for limb in LIMBS)) and body.geoms:
+                body.add_site(name=f"{body.name}_{_ORIGIN_SITE}", pos=[0, 0, 0], size=[0.001, 0, 0])
+        return arena, robots
+
+    def bind(self, model, limbs, batch_size):
+        super().bind(model, limbs, batch_size)
+        joint = model.joint(PELVIS)
+        self._qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
+        self._qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
+        # Centre of mass in the pelvis frame: each leg body's origin by FK, plus its own CoM offset.
+        pelvis_id = model.body(PELVIS).id
+        self._com_chains = []
+        for site in (model.site(i).name for i in range(model.nsite)):
+            if site.endswith(_ORIGIN_SITE):
+                body = model.site_bodyid[model.site(site).id]
+                chain = KinematicChain(model, site, root_body=PELVIS, dtype=torch.float64)
+                self._com_chains.append((chain, torch.from_numpy(model.body_ipos[body].copy()),
+                                         float(model.body_mass[body])))
+        self._pelvis_moment = float(model.body_mass[pelvis_id]) * torch.from_numpy(model.body_ipos[pelvis_id].copy())
+        self._total_mass = float(model.body_mass[pelvis_id]) + sum(m for _, _, m in self._com_chains)
+        # Stance: the foot straight under the hip, posture-biased IK, position only.
+        self._stance, clearance = [], []  # per limb: stance, lower and upper joint limits
+        for limb in limbs:
+            chain = copy.deepcopy(limb.chain).double()
+            ids = [model.joint(n).id for n in limb.chain.joint_names]
+            lower, upper = torch.tensor(model.jnt_range[ids, 0]), torch.tensor(model.jnt_range[ids, 1])
+            posture = torch.from_numpy(self.postures[limb.name])[None]
+            _, posture_rot = chain(posture)
+            target = torch.tensor([[0.0, 0.0, -self.stance_depth * limb.robot.config.reach]], dtype=torch.float64)
+            stance = solve_ik(chain, target, posture_rot, posture, posture, lower, upper, orientation_weight=0.0)
+            foot, _ = chain(stance)
+            hip = model.site(f"{limb.name}_hip").pos
+            clearance.append(-(hip[2] + foot[0, 2].item()) + model.geom_size[model.geom(limb.robot.name("foot")).id][0])
+            self._stance.append((stance[0].numpy(), lower.numpy(), upper.numpy()))
+        self.start_height = max(clearance) + 0.005  # the lower foot 5 mm above the floor
+        self._last_x = np.zeros(batch_size)
+
+    def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
+        qpos = physics.qpos[ids]
+        qpos[:, self._qpos] = [0.0, 0.0, self.start_height, 1.0, 0.0, 0.0, 0.0]
+        for limb, (stance, lower, upper) in zip(self.limbs, self._stance):
+            noise = np.stack([rng.uniform(-self.reset_noise, self.reset_noise, len(stance)) for rng in rngs])
+            qpos[:, limb.qpos_indices] = np.clip(stance + noise, lower, upper)
+        physics.reset(ids, qpos=qpos)
+        self._last_x[ids] = 0.0
+
+    def pelvis(self, physics: BatchedPhysics) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Pelvis position, rotation matrix, linear and angular velocity (world frame) of every simulation."""
+        qpos, qvel = physics.qpos[:, self._qpos], physics.qvel[:, self._qvel]
+        rot = quat_to_matrix(torch.from_numpy(qpos[:, 3:7])).numpy()
+        # A free joint's angular velocity is in the body frame.
+        return qpos[:, :3], rot, qvel[:, :3], np.einsum("bij,bj->bi", rot, qvel[:, 3:])
+
+    def centre_of_mass(self, physics: BatchedPhysics, rot: np.ndarray) -> np.ndarray:
+        """The whole biped's centre of mass minus the pelvis origin, world frame, (batch, 3)."""
+        qpos = torch.from_numpy(physics.qpos)
+        local = self._pelvis_moment
+        for chain, ipos, mass in self._com_chains:
+            pos, body_rot = chain(qpos[:, chain.qpos_indices])
+            local = local + mass * (pos + body_rot @ ipos)
+        return np.einsum("bij,bj->bi", rot, (local / self._total_mass).numpy())
+
+    def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
+        pos, rot, vel, angvel = self.pelvis(physics)
+        com = self.centre_of_mass(physics, rot)
+        return torch.from_numpy(np.concatenate([-com, vel, angvel, pos[:, 2:3], pos[:, 1:2]], axis=1))
+
+    def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
+        pos, _, vel, _ = self.pelvis(physics)
+        return {"forward": torch.from_numpy(np.maximum(vel[:, 0], 0.0)),
+                "lateral": torch.from_numpy(np.exp(-np.abs(pos[:, 1]))),
+                "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height)))}
+
+    def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
+        x = physics.qpos[:, self._qpos.start].copy()
+        distance = x - self._last_x
+        self._last_x = x
+        return {"distance": torch.from_numpy(distance)}
+
+    def terminated(self, physics: BatchedPhysics) -> np.ndarray:
+        pos = physics.qpos[:, self._qpos]
+        return (pos[:, 2] < self.fall_fraction * self.start_height) | (np.abs(pos[:, 1]) > self.platform_halfwidth)

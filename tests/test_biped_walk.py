@@ -1,0 +1,85 @@
+"""Biped Walk: specs and random episodes for each leg pairing, the task observation against
+MuJoCo's own centre of mass, the distance metric, and the UNN on the shipped leg modules."""
+import mujoco
+import numpy as np
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from unn_rl import keys
+from unn_rl.envs.robot_config import load_robot_config
+from unn_rl.envs.tasks.base import TaskInterfaceError
+from unn_rl.envs.tasks.biped_walk import PELVIS, BipedWalk
+from unn_rl.envs.unn_env import INFO, UNNEnv
+from unn_rl.modes import UNNMode, make_mode_policy
+
+PAIRINGS = [("leg_type1", "leg_type1"), ("leg_type1", "leg_type2")]
+
+
+def _env(left, right, batch_size=4, **kwargs):
+    robots = {"left": load_robot_config(left), "right": load_robot_config(right)}
+    return UNNEnv(BipedWalk(robots, **kwargs), batch_size=batch_size, nthread=1)
+
+
+@pytest.mark.parametrize("left, right", PAIRINGS, ids=["-".join(p) for p in PAIRINGS])
+def test_specs_and_random_episode(left, right):
+    env = _env(left, right)
+    check_env_specs(env)
+    assert env.observation_spec[keys.TASK_OBS].shape[-1] == 11  # paper 3.6
+    rollout = env.rollout(100, break_when_any_done=False)
+    assert all(torch.isfinite(v).all() for v in rollout.values(True, True) if v.dtype.is_floating_point)
+    assert rollout["next", INFO, "diverged"].sum() == 0
+    assert rollout["next", keys.TERMINATED].any()  # random legs fall, and a fall ends the episode
+    env.close()
+
+
+def test_observation_matches_mujoco_and_distance_is_displacement():
+    env = _env(*PAIRINGS[1], batch_size=2)
+    td = env.reset()
+    generator = torch.Generator().manual_seed(0)
+    distance = torch.zeros(2)
+    for _ in range(15):
+        for limb in env.limbs:
+            td[limb.name, keys.ACTION] = torch.rand(2, limb.action_dim, generator=generator) * 2 - 1
+        td = env.step(td)["next"]
+        distance += td[INFO, "distance"].reshape(-1)
+    data = env.physics.data_for(0)
+    pelvis = env.model.body(PELVIS).id
+    obs = td[keys.TASK_OBS][0].double().numpy()
+    np.testing.assert_allclose(obs[:3], data.xpos[pelvis] - data.subtree_com[pelvis], atol=1e-5)
+    velocity = np.zeros(6)
+    mujoco.mj_objectVelocity(env.model, data, mujoco.mjtObj.mjOBJ_BODY, pelvis, velocity, 0)  # world frame
+    np.testing.assert_allclose(obs[3:6], velocity[3:], atol=1e-4)
+    np.testing.assert_allclose(obs[6:9], velocity[:3], atol=1e-4)
+    np.testing.assert_allclose(obs[9:], data.xpos[pelvis][[2, 1]], atol=1e-5)
+    assert distance[0].item() == pytest.approx(data.xpos[pelvis][0], abs=1e-5)  # every episode starts at x = 0
+    env.close()
+
+
+def test_stance_puts_the_lower_foot_on_the_floor():
+    env = _env(*PAIRINGS[1], batch_size=1, reset_noise=0.0)
+    env.reset()
+    data = env.physics.data_for(0)
+    bottoms = [data.geom_xpos[env.model.geom(f"{limb}/foot").id][2] - env.model.geom_size[
+        env.model.geom(f"{limb}/foot").id][0] for limb in ("left", "right")]
+    assert min(bottoms) == pytest.approx(0.005, abs=1e-6)
+    env.close()
+
+
+def test_bad_robots_and_postures_are_refused():
+    with pytest.raises(TaskInterfaceError, match="'kuka' is a arm, but limb 'left' takes leg"):
+        BipedWalk({"left": load_robot_config("kuka"), "right": load_robot_config("leg_type1")})
+    with pytest.raises(ValueError, match="posture for robot 'leg_type2' needs 4 values"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type2")},
+                  posture={"leg_type2": [0.0, 0.0, -1.0]})
+
+
+def test_unn_drives_both_legs_with_the_shipped_modules():
+    """One task module, the shipped Leg Type 1 and 2 output modules: the Fig. 5 pipeline runs."""
+    env = _env(*PAIRINGS[1], batch_size=2)
+    policy = make_mode_policy(UNNMode(), env, frames_per_batch=2)
+    rollout = env.rollout(5, policy.actor, break_when_any_done=False)
+    assert rollout[keys.TASK_STAGE, "sample"].shape[-1] == 2 * keys.COMMAND_DIM
+    for limb in env.limbs:
+        assert torch.isfinite(rollout[limb.name, keys.ACTION]).all()
+    env.close()
