@@ -30,7 +30,7 @@ import torch
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.ik import solve_ik
 from unn_rl.envs.physics import BatchedPhysics
-from unn_rl.envs.robot_builder import EFFECTOR_SITE, ROBOT_CONAFFINITY, ROBOT_CONTYPE
+from unn_rl.envs.robot_builder import ROBOT_CONAFFINITY, ROBOT_CONTYPE
 from unn_rl.envs.robot_config import RobotConfig
 from unn_rl.envs.tasks.base import Task
 from unn_rl.modules.kinematics import KinematicChain
