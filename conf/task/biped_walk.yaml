@@ -13,3 +13,4 @@ pelvis_mass: 4.0              # kg
 fall_fraction: 0.6            # the episode ends below this fraction of the start height
 platform_halfwidth: 1.0       # m: leaving |y| < this ends the episode
 reset_noise: 0.05             # rad, uniform noise on the stance joint positions
+sole_size: [0.07, 0.035, 0.008]  # m, half length, width, thickness of each flat sole

@@ -20,7 +20,6 @@ displacement over the step (m); summed over an episode it is the distance walked
 """
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping, Sequence
 
 import mujoco
@@ -30,15 +29,43 @@ import torch
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.ik import solve_ik
 from unn_rl.envs.physics import BatchedPhysics
-from unn_rl.envs.robot_builder import ROBOT_CONAFFINITY, ROBOT_CONTYPE
+from unn_rl.envs.robot_builder import EFFECTOR_SITE, ROBOT_CONAFFINITY, ROBOT_CONTYPE, build_robot_spec
 from unn_rl.envs.robot_config import RobotConfig
 from unn_rl.envs.tasks.base import Task
 from unn_rl.modules.kinematics import KinematicChain
-from unn_rl.modules.rotations import quat_to_matrix
+from unn_rl.modules.rotations import matrix_to_quat, quat_to_matrix
 
 LIMBS = ("left", "right")
 PELVIS = "pelvis"
 _ORIGIN_SITE = "com_origin"  # a site at the origin of every massive leg body, for the centre of mass
+
+
+class _Stance:
+    """A leg's start pose: the foot ``depth`` (fraction of the reach) straight under the hip.
+
+    Solved on the leg alone (its base is the hip), position only, by IK biased towards ``posture``.
+
+    Attributes:
+        qpos: the joint positions.
+        lower, upper: the joint limits.
+        foot_rot: the foot's rotation in the hip frame.
+        foot_radius: radius of the foot sphere (m).
+        height: hip-to-floor height that puts the foot on the floor (m).
+    """
+
+    def __init__(self, config: RobotConfig, posture: np.ndarray, depth: float):
+        model = build_robot_spec(config).compile()
+        chain = KinematicChain(model, EFFECTOR_SITE, dtype=torch.float64)
+        self.lower, self.upper = model.jnt_range[:, 0].copy(), model.jnt_range[:, 1].copy()
+        start = torch.from_numpy(posture)[None]
+        _, start_rot = chain(start)
+        target = torch.tensor([[0.0, 0.0, -depth * config.reach]], dtype=torch.float64)
+        qpos = solve_ik(chain, target, start_rot, start, start, torch.from_numpy(self.lower),
+                        torch.from_numpy(self.upper), orientation_weight=0.0)
+        foot, rot = chain(qpos)
+        self.qpos, self.foot_rot = qpos[0].numpy(), rot[0].numpy()
+        self.foot_radius = float(model.geom_size[model.geom("foot").id][0])
+        self.height = -float(foot[0, 2]) + self.foot_radius
 
 
 class BipedWalk(Task):
@@ -57,6 +84,7 @@ class BipedWalk(Task):
         fall_fraction: the episode ends when the pelvis is below this fraction of its start height.
         platform_halfwidth: the episode ends when the pelvis leaves |y| < this (m).
         reset_noise: half-range (rad) of the uniform noise added to the stance joint positions.
+        sole_size: half-sizes (m) of each foot's flat sole: length, width, thickness.
     """
 
     name = "biped_walk"
@@ -80,6 +108,7 @@ class BipedWalk(Task):
         fall_fraction: float = 0.6,
         platform_halfwidth: float = 1.0,
         reset_noise: float = 0.05,
+        sole_size: Sequence[float] = (0.07, 0.035, 0.008),
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -97,6 +126,10 @@ class BipedWalk(Task):
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
+        self.sole_size = tuple(sole_size)
+        self.stances = {limb: _Stance(config, self.postures[limb], stance_depth) for limb, config in self.robots.items()}
+        # The hips sit at the pelvis's underside; the lower foot starts 5 mm above the floor.
+        self.start_height = max(s.height for s in self.stances.values()) + self.pelvis_size[2] + 0.005
 
     def build_arena(self):
         arena = make_arena_spec(name="biped_walk", robots_touch_floor=True)
@@ -111,6 +144,14 @@ class BipedWalk(Task):
         for limb, side in zip(LIMBS, (1.0, -1.0)):
             pelvis.add_site(name=f"{limb}_hip", pos=[0, side * self.hip_width, -self.pelvis_size[2]], size=[0.01, 0, 0])
             robots[limb] = attach_robot(arena, self.robots[limb], f"{limb}/", mount=f"{limb}_hip")
+            # A flat sole, level in the stance, under the foot: a point foot gives no support polygon.
+            stance, half = self.stances[limb], self.sole_size[2]
+            level = stance.foot_rot.T
+            foot = arena.site(robots[limb].name(EFFECTOR_SITE))
+            foot.parent.add_geom(name=f"{limb}/sole", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(self.sole_size),
+                                 pos=list(np.asarray(foot.pos) + level @ [0.0, 0.0, half - stance.foot_radius]),
+                                 quat=list(matrix_to_quat(torch.from_numpy(level)).numpy()), rgba=[0.85, 0.85, 0.85, 1],
+                                 friction=[1.0, 0.01, 0.001], contype=ROBOT_CONTYPE, conaffinity=ROBOT_CONAFFINITY)
         for body in arena.bodies:
             if body.name.startswith(tuple(f"{limb}/" for limb in LIMBS)) and body.geoms:
                 body.add_site(name=f"{body.name}_{_ORIGIN_SITE}", pos=[0, 0, 0], size=[0.001, 0, 0])
@@ -132,29 +173,15 @@ class BipedWalk(Task):
                                          float(model.body_mass[body])))
         self._pelvis_moment = float(model.body_mass[pelvis_id]) * torch.from_numpy(model.body_ipos[pelvis_id].copy())
         self._total_mass = float(model.body_mass[pelvis_id]) + sum(m for _, _, m in self._com_chains)
-        # Stance: the foot straight under the hip, posture-biased IK, position only.
-        self._stance, clearance = [], []  # per limb: stance, lower and upper joint limits
-        for limb in limbs:
-            chain = copy.deepcopy(limb.chain).double()
-            ids = [model.joint(n).id for n in limb.chain.joint_names]
-            lower, upper = torch.tensor(model.jnt_range[ids, 0]), torch.tensor(model.jnt_range[ids, 1])
-            posture = torch.from_numpy(self.postures[limb.name])[None]
-            _, posture_rot = chain(posture)
-            target = torch.tensor([[0.0, 0.0, -self.stance_depth * limb.robot.config.reach]], dtype=torch.float64)
-            stance = solve_ik(chain, target, posture_rot, posture, posture, lower, upper, orientation_weight=0.0)
-            foot, _ = chain(stance)
-            hip = model.site(f"{limb.name}_hip").pos
-            clearance.append(-(hip[2] + foot[0, 2].item()) + model.geom_size[model.geom(limb.robot.name("foot")).id][0])
-            self._stance.append((stance[0].numpy(), lower.numpy(), upper.numpy()))
-        self.start_height = max(clearance) + 0.005  # the lower foot 5 mm above the floor
         self._last_x = np.zeros(batch_size)
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
         qpos[:, self._qpos] = [0.0, 0.0, self.start_height, 1.0, 0.0, 0.0, 0.0]
-        for limb, (stance, lower, upper) in zip(self.limbs, self._stance):
-            noise = np.stack([rng.uniform(-self.reset_noise, self.reset_noise, len(stance)) for rng in rngs])
-            qpos[:, limb.qpos_indices] = np.clip(stance + noise, lower, upper)
+        for limb in self.limbs:
+            stance = self.stances[limb.name]
+            noise = np.stack([rng.uniform(-self.reset_noise, self.reset_noise, len(stance.qpos)) for rng in rngs])
+            qpos[:, limb.qpos_indices] = np.clip(stance.qpos + noise, stance.lower, stance.upper)
         physics.reset(ids, qpos=qpos)
         self._last_x[ids] = 0.0
 
