@@ -5,8 +5,16 @@ state; ``qpos`` and ``qvel`` are views into it (and ``torch`` views of those), s
 read without copies. Each policy step runs ``substeps`` physics steps for every simulation in C,
 on a thread pool. Each simulation starts every step from a zero solver warm-start, so a
 simulation's trajectory does not depend on which others share its batch.
+
+Equality constraints (the welds that grasp objects, :mod:`unn_rl.envs.grasp`) are switched per
+simulation: which are active is passed to ``mujoco.rollout`` with the controls (MuJoCo's
+``mjSTATE_EQ_ACTIVE`` is not part of the physics state, so a thread's MjData would otherwise carry
+one simulation's switches into the next), and a simulation whose equality data is changed (a
+weld's relative pose, set when it switches on) gets its own copy of the model.
 """
 from __future__ import annotations
+
+import copy
 
 import mujoco
 import numpy as np
@@ -56,9 +64,12 @@ class BatchedPhysics:
         self.state = np.tile(self._home_state, (batch_size, 1))
         self._trajectory = np.empty((batch_size, substeps, self.nstate))
         self.sensordata = np.zeros((batch_size, substeps, model.nsensordata))
-        self._control = np.zeros((batch_size, substeps, model.nu))
+        self._control_spec = mujoco.mjtState.mjSTATE_CTRL | (mujoco.mjtState.mjSTATE_EQ_ACTIVE if model.neq else 0)
+        self._control = np.zeros((batch_size, substeps, model.nu + model.neq))
+        self.eq_active = np.tile(model.eq_active0.astype(np.float64), (batch_size, 1))
         self._warmstart = np.zeros((batch_size, model.nv))
         self._models = [model] * batch_size
+        self._scratch = mujoco.MjData(model)
         self.version = 0  # bumped whenever the state changes, so derived quantities can be cached
 
     @property
@@ -89,6 +100,7 @@ class BatchedPhysics:
         """
         self.version += 1
         self.state[ids] = self._home_state
+        self.eq_active[ids] = self.model.eq_active0
         if qpos is not None:
             self.state[ids, self._qpos_slice] = qpos
         if qvel is not None:
@@ -103,9 +115,10 @@ class BatchedPhysics:
         Returns:
             Sensor readings of every substep, (batch, substeps, nsensordata).
         """
-        self._control[:] = ctrl[:, None, :]
+        self._control[:, :, : self.model.nu] = ctrl[:, None, :]
+        self._control[:, :, self.model.nu :] = self.eq_active[:, None, :]
         self._rollout.rollout(
-            self._models, self._datas, self.state, self._control, nstep=self.substeps,
+            self._models, self._datas, self.state, self._control, control_spec=self._control_spec, nstep=self.substeps,
             initial_warmstart=self._warmstart, state=self._trajectory, sensordata=self.sensordata,
             skip_checks=True,
         )
@@ -113,15 +126,49 @@ class BatchedPhysics:
         self.version += 1
         return self.sensordata
 
+    def body_poses(self, ids: np.ndarray, bodies: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        """World poses of some bodies in some simulations (from their kinematics, on this thread).
+
+        Args:
+            ids: simulation indices.
+            bodies: body ids.
+
+        Returns:
+            Positions (len(ids), len(bodies), 3) and quaternions (len(ids), len(bodies), 4, w first).
+        """
+        pos, quat = np.empty((len(ids), len(bodies), 3)), np.empty((len(ids), len(bodies), 4))
+        for row, index in enumerate(ids):
+            mujoco.mj_setState(self.model, self._scratch, self.state[index], _FULL)
+            mujoco.mj_kinematics(self.model, self._scratch)
+            pos[row], quat[row] = self._scratch.xpos[bodies], self._scratch.xquat[bodies]
+        return pos, quat
+
+    def set_equality(self, index: int, equality: int, active: bool, data: np.ndarray | None = None) -> None:
+        """Switches one equality constraint of one simulation, optionally with new constraint data.
+
+        Args:
+            index: the simulation.
+            equality: the equality's id.
+            active: whether it acts from the next step on.
+            data: its new ``eq_data`` row (e.g. a weld's anchor and relative pose); kept when None.
+        """
+        if data is not None:
+            if self._models[index] is self.model:
+                self._models[index] = copy.copy(self.model)  # MjModel's copy is a deep one
+            self._models[index].eq_data[equality] = data
+        self.eq_active[index, equality] = float(active)
+
     def diverged(self) -> np.ndarray:
         """Boolean mask of simulations whose state holds NaN or infinite values."""
         return ~np.isfinite(self.state).all(axis=1)
 
     def data_for(self, index: int) -> mujoco.MjData:
         """A fresh MjData holding simulation ``index``'s state, forward-computed (for rendering)."""
-        data = mujoco.MjData(self.model)
-        mujoco.mj_setState(self.model, data, self.state[index], _FULL)
-        mujoco.mj_forward(self.model, data)
+        model = self._models[index]
+        data = mujoco.MjData(model)
+        mujoco.mj_setState(model, data, self.state[index], _FULL)
+        data.eq_active[:] = self.eq_active[index]
+        mujoco.mj_forward(model, data)
         return data
 
     def close(self) -> None:

@@ -109,6 +109,10 @@ class RobotConfig:
         """Degrees of freedom (a free joint counts 6)."""
         return sum(6 if j.type == "free" else 1 for j in self.joints)
 
+    def with_tool(self, tool: str, size: tuple[float, ...]) -> RobotConfig:
+        """The same robot holding another tool (a task's paddle, gripper or suction pad) at its effector point."""
+        return dataclasses.replace(self, effector=EffectorConfig(tool, self.effector.offset, tuple(size)))
+
 
 class _Reader:
     """Reads typed fields out of nested dicts, raising errors that name the file and field."""

@@ -155,6 +155,7 @@ class UNNEnv(EnvBase):
             self._ctrl[:, limb.actuator_indices] = limb.ctrl(np.clip(action, -1.0, 1.0), qpos[:, limb.qpos_indices])
         sensordata = self.physics.step(self._ctrl)
         self._step_count += 1
+        self.task.after_step(self.physics, sensordata)
         diverged = self.physics.diverged()
         if diverged.any():
             # Keep the batch going: observe a fresh start where a simulation blew up.

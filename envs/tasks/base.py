@@ -81,6 +81,14 @@ class Task(abc.ABC):
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         """Starts new episodes in simulations ``ids``, drawing from their own generators ``rngs``."""
 
+    def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:  # noqa: B027 (optional hook)
+        """Updates the task's own state from a step's sensor readings (e.g. grasps), before anything is read.
+
+        Args:
+            physics: the batch, after the step.
+            sensordata: sensor readings of every substep, (batch, substeps, nsensordata).
+        """
+
     @abc.abstractmethod
     def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
         """The task observation s^T of every simulation, (batch, task_obs_dim)."""

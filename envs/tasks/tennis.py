@@ -21,7 +21,6 @@ Metrics: ``bounces`` and ``paddle_hits``.
 from __future__ import annotations
 
 import copy
-import dataclasses
 from collections.abc import Mapping, Sequence
 
 import mujoco
@@ -31,7 +30,7 @@ import torch
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
-from unn_rl.envs.robot_config import EffectorConfig, RobotConfig
+from unn_rl.envs.robot_config import RobotConfig
 from unn_rl.envs.tasks.base import Task
 
 LIMB = "arm"
@@ -85,7 +84,7 @@ class Tennis(Task):
         hcl_home: Sequence[float] = (0.35, 0.0, 0.9),
         paddle_size: Sequence[float] = (0.012, 0.15, 0.15),
     ):
-        robots = {name: self._with_paddle(config, paddle_size) for name, config in robots.items()}
+        robots = {name: config.with_tool("paddle", paddle_size) for name, config in robots.items()}
         super().__init__(robots, reward_weights or {"bounce": 1.0, "paddle_hit": 0.5, "track": 0.02}, time_limit)
         self.wall_distance, self.gravity, self.ball_radius = wall_distance, gravity, ball_radius
         self.serve_box = np.asarray(serve_box, dtype=np.float64)
@@ -94,10 +93,6 @@ class Tennis(Task):
         self.serve_azimuth = np.radians(serve_azimuth)
         self.min_height, self.court_halfwidth, self.track_scale = min_height, court_halfwidth, track_scale
         self.hcl_home = np.asarray(hcl_home, dtype=np.float64)
-
-    @staticmethod
-    def _with_paddle(config: RobotConfig, size: Sequence[float]) -> RobotConfig:
-        return dataclasses.replace(config, effector=EffectorConfig("paddle", config.effector.offset, tuple(size)))
 
     reward_term_names = ("bounce", "paddle_hit", "track")
 

@@ -1,0 +1,195 @@
+"""What the plank tasks share: a plank on a support, robots whose pads weld to it, plank queries.
+
+A plank is a free box lying on a fixed support box; each robot (an arm, or the HCL virtual
+effector) holds a pad at its effector point (a gripper box or a suction cylinder) that welds to
+the plank on contact (:class:`~unn_rl.envs.grasp.WeldGrasp`). Episodes start with the plank at a
+random offset and yaw on its support and every effector at its limb's ``ready`` point: an HCL
+effector is placed there, an arm starts at the joint positions that put its effector there (solved
+once by :func:`~unn_rl.envs.ik.solve_ik` from home). Arms stretched straight up at home sit in a
+singularity from which a velocity controller may fold them onto the support; from the ready pose
+every arm, and the virtual effector, starts the task from the same effector position.
+
+Frames: world-frame quantities are world frame; "in a robot's effector frame" means rotated by the
+effector's rotation from its home orientation (the effector-state encoding of
+:mod:`unn_rl.modules.kinematics`), so at home it is the world frame and task modules never see a
+robot's own effector axes.
+"""
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+
+import mujoco
+import numpy as np
+import torch
+
+from unn_rl.envs.arena import AttachedRobot, attach_robot
+from unn_rl.envs.grasp import WeldGrasp
+from unn_rl.envs.ik import solve_ik
+from unn_rl.envs.physics import BatchedPhysics
+from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
+from unn_rl.envs.robot_config import RobotConfig
+from unn_rl.envs.tasks.base import Task
+from unn_rl.modules.rotations import quat_to_matrix
+
+PLANK = "plank"
+
+
+def _vector(values: Sequence[float], size: int, name: str) -> np.ndarray:
+    array = np.asarray(values, dtype=np.float64)
+    if array.shape != (size,):
+        raise ValueError(f"{name} needs {size} values, got {list(values)}")
+    return array
+
+
+class PlankTask(Task):
+    """Base of Raise Plank, Cooperative Move Plank and Dual-Arm Raise Plank.
+
+    Args:
+        robots: limb name to robot config (arms or the HCL virtual effector).
+        reward_weights: weight of each reward term.
+        time_limit: episode length in policy steps.
+        plank_size: the plank's half-sizes (m): depth (x), length (y), thickness (z).
+        plank_mass: kg.
+        support_pos: centre of the support box (m).
+        support_size: the support's half-sizes (m).
+        start_offset: largest random shift (m) of the plank's start along x and y.
+        start_yaw: largest random yaw (degrees) of the plank's start.
+        bases: limb name to the base position (m) of its robot.
+        ready: limb name to the effector's start position (m).
+        pad_size: the pads' half-sizes (m): a box's three, or a cylinder's radius and half height; the
+            pad is centred on the effector point and must enclose the end of the robot's last link
+            (larger than its radius), or the link, not the pad, would touch the plank.
+    """
+
+    #: the tool every robot holds, and how the pads grasp (see :mod:`unn_rl.envs.grasp`).
+    pad: str = "suction"
+    grasp_rule: str = "each"
+
+    def __init__(
+        self,
+        robots: Mapping[str, RobotConfig],
+        reward_weights: Mapping[str, float],
+        time_limit: int,
+        plank_size: Sequence[float],
+        plank_mass: float,
+        support_pos: Sequence[float],
+        support_size: Sequence[float],
+        start_offset: float,
+        start_yaw: float,
+        bases: Mapping[str, Sequence[float]],
+        ready: Mapping[str, Sequence[float]],
+        pad_size: Sequence[float],
+    ):
+        self.pad_size = tuple(float(x) for x in pad_size)
+        robots = {name: config.with_tool(self.pad, self.pad_size) for name, config in robots.items()}
+        super().__init__(robots, reward_weights, time_limit)
+        self.plank_size = _vector(plank_size, 3, "plank_size")
+        self.support_pos = _vector(support_pos, 3, "support_pos")
+        self.support_size = _vector(support_size, 3, "support_size")
+        if plank_mass <= 0:
+            raise ValueError(f"plank_mass must be positive, got {plank_mass}")
+        self.plank_mass, self.start_offset, self.start_yaw = plank_mass, start_offset, np.radians(start_yaw)
+        for name, table in (("bases", bases), ("ready", ready)):
+            if set(table) != set(self.limb_kinds):
+                raise ValueError(f"{name} must give a position for each limb {sorted(self.limb_kinds)}, got {sorted(table)}")
+        self.bases = {limb: _vector(pos, 3, f"bases.{limb}") for limb, pos in bases.items()}
+        self.ready = {limb: _vector(pos, 3, f"ready.{limb}") for limb, pos in ready.items()}
+
+    @property
+    def plank_start(self) -> np.ndarray:
+        """Where the plank's centre rests at the start, before the random shift (m)."""
+        return self.support_pos + np.array([0.0, 0.0, self.support_size[2] + self.plank_size[2]])
+
+    def add_plank(self, arena: mujoco.MjSpec) -> None:
+        """Adds the support and the plank resting on it."""
+        arena.worldbody.add_geom(name="support", type=mujoco.mjtGeom.mjGEOM_BOX, size=self.support_size.tolist(),
+                                 pos=self.support_pos.tolist(), rgba=[0.45, 0.35, 0.3, 1],
+                                 contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY)
+        plank = arena.worldbody.add_body(name=PLANK, pos=self.plank_start.tolist())
+        plank.add_freejoint(name=PLANK)
+        plank.add_geom(name=PLANK, type=mujoco.mjtGeom.mjGEOM_BOX, size=self.plank_size.tolist(), mass=self.plank_mass,
+                       rgba=[0.8, 0.6, 0.35, 1], contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
+                       friction=[1.0, 0.01, 0.001])
+
+    def attach_robots(self, arena: mujoco.MjSpec) -> dict[str, AttachedRobot]:
+        """Attaches each limb's robot at its base (an HCL effector at its home) and adds the grasp."""
+        robots = {}
+        for limb, config in self.robots.items():
+            pos = self.ready[limb] if config.kind == "virtual" else self.bases[limb]
+            robots[limb] = attach_robot(arena, config, f"{limb}/", pos=tuple(pos))
+        self.grasp = WeldGrasp([robot.name(self.pad) for robot in robots.values()], PLANK, self.grasp_rule)
+        self.grasp.add_to(arena)
+        return robots
+
+    def bind(self, model, limbs, batch_size):
+        super().bind(model, limbs, batch_size)
+        joint = model.joint(PLANK)
+        self._plank_qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
+        self._plank_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
+        self._chains = [copy.deepcopy(limb.chain).double() for limb in limbs]  # the env keeps its float32 ones
+        self._cached_version, self._cached_effectors = None, None
+        self.grasp.bind(model, batch_size)
+        self._ready_qpos = [self._solve_ready(model, limb, chain) for limb, chain in zip(limbs, self._chains)]
+
+    def _solve_ready(self, model: mujoco.MjModel, limb, chain) -> np.ndarray:
+        home = np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64)
+        if limb.is_virtual:
+            return home  # attached at its ready point
+        joints = [model.joint(name).id for name in chain.joint_names]
+        lower, upper = (torch.from_numpy(model.jnt_range[joints, k].copy()) for k in (0, 1))
+        q = torch.from_numpy(home)[None]
+        _, rot = chain(q)
+        target = torch.from_numpy(self.ready[limb.name])[None]
+        ready = solve_ik(chain, target, rot, q, q[0], lower, upper, iterations=200, orientation_weight=0.0)
+        error = float((chain(ready)[0] - target).norm())
+        if error > 0.01:
+            raise ValueError(f"ready point {self.ready[limb.name].tolist()} of limb {limb.name!r} is out of reach of "
+                             f"robot {limb.robot.config.name!r} ({error:.3f} m off); choose one nearer its base")
+        return ready[0].numpy()
+    def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
+        qpos = physics.qpos[ids]
+        for limb, ready in zip(self.limbs, self._ready_qpos):
+            qpos[:, limb.qpos_indices] = ready
+        for row, rng in enumerate(rngs):
+            shift = rng.uniform(-self.start_offset, self.start_offset, 2)
+            yaw = rng.uniform(-self.start_yaw, self.start_yaw)
+            qpos[row, self._plank_qpos] = [*(self.plank_start + [*shift, 0.0]), np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        physics.reset(ids, qpos=qpos)
+        self.grasp.reset(ids)
+
+    def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
+        self.grasp.update(physics, sensordata)
+
+    def plank_pose(self, physics: BatchedPhysics) -> tuple[torch.Tensor, torch.Tensor]:
+        """The plank's centre (batch, 3) and quaternion (batch, 4, w first), world frame."""
+        qpos = torch.from_numpy(physics.qpos[:, self._plank_qpos])
+        return qpos[:, :3], qpos[:, 3:]
+
+    def plank_velocity(self, physics: BatchedPhysics) -> tuple[torch.Tensor, torch.Tensor]:
+        """The plank's linear and angular velocity (batch, 3 each), world frame."""
+        qvel = torch.from_numpy(physics.qvel[:, self._plank_qvel])
+        _, quat = self.plank_pose(physics)
+        # A free joint's angular velocity is in the body's own frame.
+        return qvel[:, :3], (quat_to_matrix(quat) @ qvel[:, 3:, None])[..., 0]
+
+    def plank_point(self, physics: BatchedPhysics, local: torch.Tensor) -> torch.Tensor:
+        """World position (batch, 3) of a point given in the plank's frame (3,)."""
+        pos, quat = self.plank_pose(physics)
+        return pos + (quat_to_matrix(quat) @ local.to(pos.dtype)[:, None])[..., 0]
+
+    def effectors(self, physics: BatchedPhysics) -> list[tuple[torch.Tensor, torch.Tensor]]:
+        """Each limb's effector position (batch, 3) and rotation from its home (batch, 3, 3), in limb order."""
+        # Observation, reward and metrics all read the poses of the same state: compute them once.
+        if self._cached_version != physics.version:
+            self._cached_effectors = []
+            for limb, chain in zip(self.limbs, self._chains):
+                pos, rot = chain(torch.from_numpy(physics.qpos[:, limb.qpos_indices]))
+                self._cached_effectors.append((pos, rot @ chain.home_rot.transpose(-1, -2)))
+            self._cached_version = physics.version
+        return self._cached_effectors
+
+    def in_effector_frame(self, physics: BatchedPhysics, limb: int, point: torch.Tensor) -> torch.Tensor:
+        """A world point (batch, 3) seen from limb ``limb``'s effector, in its frame (see the module docstring)."""
+        pos, rot = self.effectors(physics)[limb]
+        return (rot.transpose(-1, -2) @ (point - pos)[..., None])[..., 0]

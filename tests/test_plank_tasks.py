@@ -1,0 +1,137 @@
+"""The plank tasks: specs and random episodes for every pairing, scripted grasps, weld grasping."""
+import numpy as np
+import pytest
+import torch
+from scripted_grasp import ScriptedGrasp
+from torchrl.envs.utils import check_env_specs
+
+from unn_rl import keys
+from unn_rl.envs.robot_config import load_robot_config
+from unn_rl.envs.tasks.base import TaskInterfaceError
+from unn_rl.envs.tasks.cooperative_plank import CooperativeMovePlank, DualArmRaisePlank
+from unn_rl.envs.tasks.raise_plank import RaisePlank
+from unn_rl.envs.unn_env import INFO, UNNEnv
+
+ARMS = ("kuka", "berkeley_blue", "generic3", "generic2")
+PAIRINGS = [(RaisePlank, {"arm": r}) for r in (*ARMS, "hcl")]
+PAIRINGS += [(task, {"left": a, "right": b}) for task in (CooperativeMovePlank, DualArmRaisePlank)
+             for a, b in (("kuka", "kuka"), ("berkeley_blue", "berkeley_blue"), ("kuka", "berkeley_blue"),
+                          ("generic3", "generic3"), ("generic3", "generic2"), ("hcl", "hcl"))]
+
+
+def _task(task, robots, **kwargs):
+    return task({limb: load_robot_config(name) for limb, name in robots.items()}, **kwargs)
+
+
+def _name(task, robots):
+    return f"{task.name}-{'-'.join(robots.values())}"
+
+
+@pytest.mark.parametrize("task, robots", PAIRINGS, ids=[_name(t, r) for t, r in PAIRINGS])
+def test_specs_and_random_episode(task, robots):
+    env = UNNEnv(_task(task, robots, time_limit=150), batch_size=4)
+    check_env_specs(env)
+    rollout = env.rollout(150, break_when_any_done=False)
+    assert all(torch.isfinite(v).all() for v in rollout.values(True, True) if v.dtype.is_floating_point)
+    assert rollout["next", INFO, "diverged"].sum() == 0
+    assert rollout["next", keys.TRUNCATED][:, -1].all()  # one whole episode, to its time limit
+    env.close()
+
+
+def _grasp_points(env):
+    """Each limb's grasp point, the pad's half height above the plank's surface (pressing 1 cm in)."""
+    task = env.task
+    rise = torch.tensor([0.0, 0.0, task.pad_size[-1] - 0.01], dtype=torch.float64)
+    if isinstance(task, RaisePlank):
+        centre, _ = task.plank_pose(env.physics)
+        return [centre + rise + torch.tensor([0.0, 0.0, task.plank_size[2]], dtype=torch.float64)]
+    return [point + rise for point in task._targets(env.physics)]
+
+
+GRASPS = [(RaisePlank, {"arm": "kuka"}, "raised"), (RaisePlank, {"arm": "generic2"}, "raised"),
+          (RaisePlank, {"arm": "hcl"}, "raised"),
+          (CooperativeMovePlank, {"left": "generic3", "right": "generic3"}, "near_goal"),
+          (CooperativeMovePlank, {"left": "hcl", "right": "hcl"}, "near_goal"),
+          (DualArmRaisePlank, {"left": "hcl", "right": "hcl"}, "near_goal")]
+
+
+@pytest.mark.parametrize("task, robots, metric", GRASPS, ids=[_name(t, r) for t, r, _ in GRASPS])
+def test_scripted_trajectory_picks_up_and_lifts_the_plank(task, robots, metric):
+    env = UNNEnv(_task(task, robots), batch_size=4, seed=3)
+    start = env.task.plank_start[2]
+    goal = env.task.target_height if isinstance(env.task, RaisePlank) else env.task.goal.numpy()
+    lift = [0.0, 0.0, 0.3] if isinstance(env.task, RaisePlank) else goal - env.task.plank_start
+    policy = ScriptedGrasp(env, _grasp_points, lift, face_down=False)
+    rollout = env.rollout(250, policy, break_when_any_done=False)
+    centre, _ = env.task.plank_pose(env.physics)
+    assert env.task.grasp.held.all(), env.task.grasp.held
+    assert (centre[:, 2] > start + 0.2).all(), (centre[:, 2], start, goal)
+    assert (rollout["next", INFO, metric].sum(1) > 50).all()
+    # Held from the first grasp on, and the observation's flags say so.
+    flags = rollout["next", keys.TASK_OBS][..., -len(robots):] if task is not DualArmRaisePlank else \
+        rollout["next", keys.TASK_OBS][..., -2 * len(robots):-len(robots)]
+    assert (flags[:, -1] == 1).all()
+    env.close()
+
+
+def test_weld_switches_on_where_the_pad_touches_without_moving_the_plank():
+    env = UNNEnv(_task(RaisePlank, {"arm": "hcl"}), batch_size=2, seed=0)
+    policy = ScriptedGrasp(env, _grasp_points, [0.0, 0.0, 0.3], face_down=False)
+    td = env.reset()
+    for _ in range(200):
+        before, _ = env.task.plank_pose(env.physics)
+        before, was_held = before.clone(), env.task.grasp.held.copy()
+        td = env.step(policy(td))["next"]
+        after, _ = env.task.plank_pose(env.physics)
+        onset = env.task.grasp.held[:, 0] & ~was_held[:, 0]
+        if onset.any():
+            assert (after[onset] - before[onset]).norm(dim=-1).max() < 0.01
+    assert env.task.grasp.held.all()
+    # The next episode starts released, on the support.
+    env.task.initialize_episodes(env.physics, np.array([0]), [np.random.default_rng(0)])
+    assert not env.task.grasp.held[0].any() and env.physics.eq_active[0].sum() == 0
+    env.close()
+
+
+def test_dual_arm_pads_catch_only_together():
+    env = UNNEnv(_task(DualArmRaisePlank, {"left": "hcl", "right": "hcl"}), batch_size=1, seed=0)
+    policy = ScriptedGrasp(env, _grasp_points, [0.0, 0.0, 0.3], face_down=False)
+    td = env.reset()
+    for _ in range(150):
+        td = env.step(policy(td))["next"]
+        touching, held = env.task.grasp.touching[0], env.task.grasp.held[0]
+        assert held.all() or not held.any()  # both pads or none
+        if held.any() and not touching.all():
+            break  # held from an earlier step where both touched
+    assert env.task.grasp.held.all()
+    env.close()
+
+
+def test_one_env_of_a_batch_matches_a_batch_of_one_through_a_grasp():
+    """Welds switch per simulation: simulation 0 of 8 grasps exactly as a batch of 1 does."""
+    robots = {"left": "generic3", "right": "generic3"}
+    big = UNNEnv(_task(CooperativeMovePlank, robots), batch_size=8, seed=5)
+    small = UNNEnv(_task(CooperativeMovePlank, robots), batch_size=1, seed=5, nthread=0)
+    policy = ScriptedGrasp(big, _grasp_points, [0.0, 0.0, 0.3], face_down=False)
+    td_big, td_small = big.reset(), small.reset()
+    for _ in range(200):
+        td_big = policy(td_big)
+        for limb in ("left", "right"):
+            td_small[keys.action(limb)] = td_big[keys.action(limb)][:1]
+        out_big, td_big = big.step_and_maybe_reset(td_big)
+        out_small, td_small = small.step_and_maybe_reset(td_small)
+        for key in [("next", "left", "joint_pos"), ("next", "task_obs"), ("next", "reward")]:
+            assert torch.equal(out_big[key][:1], out_small[key]), key
+    assert small.task.grasp.held.all()
+    big.close(), small.close()
+
+
+def test_bad_plank_settings_are_refused():
+    with pytest.raises(TaskInterfaceError, match="limb 'left' takes arm or virtual"):
+        _task(CooperativeMovePlank, {"left": "leg_type1", "right": "kuka"})
+    with pytest.raises(ValueError, match="ready must give a position for each limb"):
+        _task(RaisePlank, {"arm": "kuka"}, ready={"left": (0.3, 0.0, 0.7)})
+    with pytest.raises(ValueError, match="out of reach of robot 'kuka'"):
+        UNNEnv(_task(RaisePlank, {"arm": "kuka"}, ready={"arm": (3.0, 0.0, 0.7)}), batch_size=1)
+    with pytest.raises(ValueError, match="plank_size needs 3 values"):
+        _task(RaisePlank, {"arm": "kuka"}, plank_size=(0.1, 0.2))
