@@ -1,8 +1,9 @@
 """How well each shipped output module tracks effector commands, next to the analytic module.
 
-For every arm robot, the shipped learned output module and the analytic (damped least squares)
-one each drive the Reacher under the transparent task module over the same evaluation episodes
-(same seed, same batch); the median final position error (m and % of reach) and orientation
+For every arm and leg robot with a shipped learned output module, that module and the analytic
+(damped least squares) one each drive the Reacher under the transparent task module over the same
+evaluation episodes (same seed, same batch, the Reacher settings the shipped module was trained
+on: legs reach below the hip); the median final position error (m and % of reach) and orientation
 error (degrees) of each are printed as a Markdown table and written into the shipped module's
 store metadata (``evaluation``).
 
@@ -33,7 +34,9 @@ BATCH = 50
 def track(robot: str, output, episodes: int) -> dict[str, float]:
     """Median final position and orientation errors of one output module on the Reacher."""
     config = load_robot_config(robot)
-    env = UNNEnv(Reacher({"arm": config}), batch_size=BATCH, seed=SEED)
+    task = dict(read_module(_shipped_path(robot)).provenance["training_config"]["task"])
+    task.pop("name")
+    env = UNNEnv(Reacher({"arm": config}, **task), batch_size=BATCH, seed=SEED)
     limb = env.limbs[0]
     module = output(env, limb)
     policy = make_unn_pipeline([make_limb_modules(limb, module)], make_transparent_task_module(limb.name), trained=None)
@@ -46,9 +49,13 @@ def track(robot: str, output, episodes: int) -> dict[str, float]:
             "episodes": result["episodes"]}
 
 
+def _shipped_path(robot: str) -> str:
+    return os.path.join(PRETRAINED_DIR, f"{robot}_output.unnmod")
+
+
 def shipped(robot: str):
     """A factory of the shipped learned output module of ``robot``."""
-    path = os.path.join(PRETRAINED_DIR, f"{robot}_output.unnmod")
+    path = _shipped_path(robot)
     return lambda env, limb: load_module(path, robot_output_contract(limb, robot, env.control_rate))
 
 
@@ -64,18 +71,18 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--no-update", action="store_true", help="do not write the figures into the store")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    arms = [r for r in available_robots() if load_robot_config(r).kind == "arm"
-            and os.path.isfile(os.path.join(PRETRAINED_DIR, f"{r}_output.unnmod"))]
+    robots = [r for r in available_robots() if load_robot_config(r).kind in ("arm", "leg")
+              and os.path.isfile(_shipped_path(r))]
     print("| robot | module | median final position error | median final orientation error |")
     print("|---|---|---|---|")
-    for robot in arms:
+    for robot in robots:
         learned, reference = track(robot, shipped(robot), args.episodes), track(robot, analytic, args.episodes)
         for name, figures in (("shipped (learned)", learned), ("analytic (DLS)", reference)):
             print(f"| {robot} | {name} | {100 * figures['median_final_position_error_m']:.1f} cm "
                   f"({figures['median_final_position_error_pct_reach']:.1f}% of reach) | "
                   f"{figures['median_final_orientation_error_deg']:.1f} deg |")
         if not args.no_update:
-            path = os.path.join(PRETRAINED_DIR, f"{robot}_output.unnmod")
+            path = _shipped_path(robot)
             evaluation = dict(read_module(path).provenance["evaluation"])
             evaluation["command_tracking"] = {"learned": learned, "analytic": reference, "seed": SEED,
                                               "command": "python -m unn_rl.output_module_report"}
