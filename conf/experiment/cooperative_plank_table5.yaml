@@ -1,0 +1,30 @@
+# @package _global_
+# Cooperative Move Plank, the paper's Table 5 (second block): every row, 3 seeds, in one multirun:
+#   python train.py -m experiment=cooperative_plank_table5
+#   python -m unn_rl.report multirun/cooperative_plank_table5 --out results/cooperative_plank --title "Cooperative Move Plank"
+# Rows run in the order listed, one at a time, so each transfer finds its original's stored
+# module; re-launching skips finished jobs and resumes unfinished ones. The budget per original
+# run is ppo.total_frames below, not the paper's (see results/cooperative_plank/README.md).
+defaults:
+  - override /task: cooperative_move_plank
+  - override /logger: local
+env:
+  batch_size: 256
+ppo:
+  total_frames: 491520        # 30 batches of 16384 frames per original run
+  frames_per_batch: 16384
+  minibatch_size: 4096
+  epochs: 4
+eval:
+  episodes: 100
+  video_steps: 500
+hydra:
+  launcher:
+    n_jobs: 1                 # in order, one at a time: each transfer row needs its original's module
+  sweep:
+    dir: multirun/cooperative_plank_table5
+    subdir: ${row.name}_seed${env.seed}
+  sweeper:
+    params:
+      +row: cooperative_plank/unn_original,cooperative_plank/unn_g3g2_0,cooperative_plank/unn_g3g2_30,cooperative_plank/ppo_original,cooperative_plank/ppo_g3g2_0,cooperative_plank/ppo_g3g2_100
+      env.seed: 0,1,2

@@ -1,0 +1,17 @@
+# @package _global_
+# Dual-Arm Raise Plank, paper Table 3: HCL transfer, B.Blue-B.Blue, 15%.
+defaults:
+  - override /mode: unn_transfer
+  - override /robot: berkeley_blue
+mode:
+  task_module: ${hydra:sweep.dir}/hcl_original_seed${env.seed}/modules/dual_arm_raise_plank_task.unnmod
+  finetune_fraction: 0.15
+row:
+  name: hcl_bb_15
+  order: 2
+  case: "HCL transfer"
+  config: "B.Blue-B.Blue"
+  training: "15%"
+  metric: sum/near_goal
+  paper: 1547.02
+  kept_of: hcl_original
