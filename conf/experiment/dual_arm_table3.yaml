@@ -11,12 +11,13 @@ defaults:
 env:
   batch_size: 256
 ppo:
-  total_frames: 491520        # 30 batches of 16384 frames per original run
+  total_frames: 327680        # 20 batches of 16384 frames per original run (the paper: millions)
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
 eval:
   episodes: 100
+  batch_size: 100             # one batch of simulations for all test episodes
   video_steps: 500
 hydra:
   launcher:
