@@ -45,7 +45,7 @@ MODULES_DIR = "modules"
 
 def run_evaluation(settings: Settings, policy: ModePolicy, path: str) -> dict:
     """Evaluates the policy on its own env (``eval.seed``) and writes the figures as JSON."""
-    env = make_env(settings, settings.eval.batch_size, settings.eval.seed)
+    env = make_env(settings, settings.eval.batch_size, settings.eval.seed, settings.eval.time_limit)
     try:
         evaluation = evaluate(env, policy.actor, settings.eval.episodes)
     finally:
@@ -117,7 +117,7 @@ def main(cfg: DictConfig) -> None:
 
     evaluation = run_evaluation(settings, policy, os.path.join(run_dir, "eval.json"))
     if settings.eval.video:
-        video_env = make_env(settings, 1, settings.eval.seed)
+        video_env = make_env(settings, 1, settings.eval.seed, settings.eval.time_limit)
         try:
             log.info("video %s", record_rollout(video_env, policy.actor, os.path.join(run_dir, "rollout.gif"),
                                                 settings.eval.video_steps))

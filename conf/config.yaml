@@ -39,6 +39,7 @@ eval:                         # deterministic policy, after training
   seed: 1000                  # other episodes than training's
   video: true                 # rollout.gif: simulation 0, deterministic actions (OSMesa without a GPU)
   video_steps: 250            # policy steps filmed (5 s at 50 Hz)
+  time_limit: null            # test episodes' length in policy steps; null: task.time_limit
 
 torch_threads: 1
 resume: true                  # continue from run_dir/checkpoint.pt when there is one

@@ -1,4 +1,6 @@
 """The plank tasks: specs and random episodes for every pairing, scripted grasps, weld grasping."""
+import itertools
+
 import numpy as np
 import pytest
 import torch
@@ -6,17 +8,17 @@ from scripted_grasp import ScriptedGrasp
 from torchrl.envs.utils import check_env_specs
 
 from unn_rl import keys
-from unn_rl.envs.robot_config import load_robot_config
+from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.cooperative_plank import CooperativeMovePlank, DualArmRaisePlank
 from unn_rl.envs.tasks.raise_plank import RaisePlank
 from unn_rl.envs.unn_env import INFO, UNNEnv
 
-ARMS = ("kuka", "berkeley_blue", "generic3", "generic2")
-PAIRINGS = [(RaisePlank, {"arm": r}) for r in (*ARMS, "hcl")]
+# Every robot that fits a plank task's limbs (arms and the HCL effector), in every pairing.
+FITTING = [name for name in available_robots() if load_robot_config(name).kind in ("arm", "virtual")]
+PAIRINGS = [(RaisePlank, {"arm": r}) for r in FITTING]
 PAIRINGS += [(task, {"left": a, "right": b}) for task in (CooperativeMovePlank, DualArmRaisePlank)
-             for a, b in (("kuka", "kuka"), ("berkeley_blue", "berkeley_blue"), ("kuka", "berkeley_blue"),
-                          ("generic3", "generic3"), ("generic3", "generic2"), ("hcl", "hcl"))]
+             for a, b in itertools.product(FITTING, repeat=2)]
 
 
 def _task(task, robots, **kwargs):
@@ -29,6 +31,7 @@ def _name(task, robots):
 
 @pytest.mark.parametrize("task, robots", PAIRINGS, ids=[_name(t, r) for t, r in PAIRINGS])
 def test_specs_and_random_episode(task, robots):
+    torch.manual_seed(0)  # the random actions
     env = UNNEnv(_task(task, robots, time_limit=150), batch_size=4)
     check_env_specs(env)
     rollout = env.rollout(150, break_when_any_done=False)

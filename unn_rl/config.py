@@ -193,9 +193,12 @@ class EvalConfig:
     seed: int = 1000
     video: bool = True
     video_steps: int = 250
+    time_limit: int | None = None  # test episodes' length; None: the task's own time_limit
 
     def __post_init__(self):
         check_at_least_one(self, ("episodes", "batch_size", "video_steps"))
+        check_field(self.time_limit is None or self.time_limit >= 1, "time_limit",
+                    f"must be >= 1 or null, got {self.time_limit}")
 
 
 @dataclasses.dataclass

@@ -112,7 +112,20 @@ def make_task(settings: Settings) -> Task:
         raise ConfigError(f"invalid config task: {exc}") from None
 
 
-def make_env(settings: Settings, batch_size: int, seed: int) -> UNNEnv:
-    """A batched env of the configured task."""
+def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | None = None) -> UNNEnv:
+    """A batched env of the configured task.
+
+    Args:
+        settings: the checked config.
+        batch_size: number of simulations.
+        seed: the env's base seed.
+        time_limit: episode length in policy steps; the task's own (``task.time_limit``) when None.
+
+    Returns:
+        The env.
+    """
     env = settings.env
-    return UNNEnv(make_task(settings), batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed)
+    task = make_task(settings)
+    if time_limit is not None:
+        task.time_limit = int(time_limit)
+    return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed)

@@ -8,6 +8,11 @@
 defaults:
   - override /task: cooperative_move_plank
   - override /logger: local
+task:
+  # Training episodes are shorter than the test's, so each of the 256 simulations sees several
+  # within the budget (a grasp and a lift take well under 250 steps); test episodes have the
+  # paper's length (eval.time_limit), and the table's metric counts steps over all of it.
+  time_limit: 250
 env:
   batch_size: 256
 ppo:
@@ -18,6 +23,7 @@ ppo:
 eval:
   episodes: 100
   batch_size: 100             # one batch of simulations for all test episodes
+  time_limit: 1000            # the paper's test episode length
   video_steps: 500
 hydra:
   launcher:
