@@ -99,6 +99,9 @@ def main(cfg: DictConfig) -> None:
     result = {"frames": 0}
     if frames > 0:
         ppo = dataclasses.replace(settings.ppo, total_frames=frames)
+        if ppo.init_log_std is not None:  # before train() resumes a checkpoint, which then overrides it
+            for stage in policy.stored:
+                stage.network.log_std.data.fill_(ppo.init_log_std)
         critic = make_value_network(env, ppo.critic_hidden)
         logger = make_run_logger(run_dir, settings.logger, exp_name=os.path.basename(os.path.abspath(run_dir)),
                                  config=config)

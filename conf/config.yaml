@@ -26,6 +26,7 @@ ppo:                          # unn_rl.ppo.PPOConfig
   critic_hidden: [64, 64]
   checkpoint_every: 10        # batches
   collector_workers: 0        # 0: collect in this process; n: TorchRL MultiSyncCollector, n processes
+  init_log_std: null          # the trained networks' starting log-std (exploration); null: their own
 
 env:                          # unn_rl.envs.unn_env.UNNEnv
   batch_size: 256             # simulations stepped together

@@ -7,6 +7,7 @@ import torch
 from torchrl.envs.utils import check_env_specs
 
 from unn_rl import keys
+from unn_rl.config import ConfigError, PPOConfig, load_section
 from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.biped_walk import PELVIS, BipedWalk
@@ -83,3 +84,8 @@ def test_unn_drives_both_legs_with_the_shipped_modules():
     for limb in env.limbs:
         assert torch.isfinite(rollout[limb.name, keys.ACTION]).all()
     env.close()
+
+
+def test_init_log_std_out_of_the_networks_range_is_refused():
+    with pytest.raises(ConfigError, match=r"ppo.init_log_std: must be in \[-5, 1\] or null, got 2.0"):
+        load_section("ppo", {"init_log_std": 2.0}, PPOConfig)

@@ -62,6 +62,8 @@ class PPOConfig:
         collector_workers: 0 collects in this process; n >= 1 uses TorchRL's MultiSyncCollector
             with n worker processes, each stepping its own batched env (one large run on more
             cores). frames_per_batch must then be a multiple of n x env.batch_size.
+        init_log_std: the log standard deviation the trained networks start from (their
+            exploration noise); None keeps each network's own (-0.5 when fresh).
     """
 
     total_frames: int = 1_000_000
@@ -80,6 +82,7 @@ class PPOConfig:
     critic_hidden: list[int] = dataclasses.field(default_factory=lambda: [64, 64])
     checkpoint_every: int = 10
     collector_workers: int = 0
+    init_log_std: float | None = None
 
     def __post_init__(self):
         check_at_least_one(self, ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"))
@@ -92,6 +95,9 @@ class PPOConfig:
         for name in ("entropy_coef", "critic_coef"):
             check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
         check_field(self.collector_workers >= 0, "collector_workers", f"must be >= 0, got {self.collector_workers}")
+        # GaussianMLP clamps its log-std to [-5, 1]: a start outside would not be the start.
+        check_field(self.init_log_std is None or -5 <= self.init_log_std <= 1, "init_log_std",
+                    f"must be in [-5, 1] or null, got {self.init_log_std}")
         check_field(len(self.critic_hidden) > 0 and all(h >= 1 for h in self.critic_hidden), "critic_hidden",
                     f"needs one or more positive layer sizes, got {list(self.critic_hidden)}")
 

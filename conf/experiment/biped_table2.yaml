@@ -16,8 +16,13 @@ ppo:
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
+  # The policies' starting exploration noise, std 0.08 of the action range (UNN and PPO alike): at
+  # the default -0.5 (std 0.6) the noise alone toppled the biped within about 35 steps and neither
+  # learned to stand in 1M frames here; at -2.5 the UNN stood 4x longer after 330k frames.
+  init_log_std: -2.5
 eval:
   episodes: 100
+  batch_size: 100             # the 100 test episodes in one batch
 hydra:
   launcher:
     n_jobs: 1                 # in order, one at a time: each transfer row needs its original's module
