@@ -6,8 +6,10 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
+from unn_rl import report
 from unn_rl.report import ReportError, load_rows
 from unn_rl.report import main as report_main
 
@@ -61,3 +63,14 @@ def test_report_refuses_a_folder_without_jobs(tmp_path):
     with pytest.raises(ReportError, match="no job folders"):
         load_rows(str(tmp_path))
     assert report_main([str(tmp_path / "missing")]) == 2
+
+
+def test_table_keeps_the_papers_share_when_our_original_scored_nothing():
+    def row(name, paper, kept_of, scores):
+        meta = {"name": name, "case": name, "config": "c", "training": "0%", "metric": "sum/m", "paper": paper,
+                "kept_of": kept_of, "order": 0}
+        return {"row": meta, "jobs": [{"episodes": np.asarray(scores, dtype=np.float64)}]}
+
+    table = report.markdown_table([row("original", 800.0, None, [0.0, 0.0]), row("transfer", 200.0, "original", [5.0, 7.0])])
+    transfer = table.splitlines()[-1]
+    assert "| n/a (original 0) | 25% |" in transfer, transfer

@@ -121,8 +121,8 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
         episodes = f"{len(r['jobs'])} x {len(r['jobs'][0]['episodes'])}"
         kept = paper_kept = ""
         base = row["kept_of"]
-        if base and base in figures and figures[base][0]:
-            kept = f"{100 * mean / figures[base][0]:.0f}%"
+        if base and base in figures:
+            kept = f"{100 * mean / figures[base][0]:.0f}%" if figures[base][0] else "n/a (original 0)"
             base_paper = next(x["row"]["paper"] for x in rows if x["row"]["name"] == base)
             if row["paper"] is not None and base_paper:
                 paper_kept = f"{100 * row['paper'] / base_paper:.0f}%"
