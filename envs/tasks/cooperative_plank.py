@@ -37,7 +37,6 @@ import mujoco
 import numpy as np
 import torch
 
-from unn_rl.envs.arena import make_arena_spec
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
 from unn_rl.envs.robot_config import RobotConfig
@@ -103,11 +102,6 @@ class CooperativeMovePlank(PlankTask):
         if set(points) != set(LIMBS):
             raise ValueError(f"target_points must give a point for each limb {list(LIMBS)}, got {sorted(points)}")
         self.target_points = {limb: torch.tensor(point, dtype=torch.float64) for limb, point in points.items()}
-
-    def build_arena(self):
-        arena = make_arena_spec(name=self.name)
-        self.add_plank(arena)
-        return arena, self.attach_robots(arena)
 
     def _targets(self, physics: BatchedPhysics) -> list[torch.Tensor]:
         return [self.plank_point(physics, self.target_points[limb.name]) for limb in self.limbs]
@@ -176,14 +170,11 @@ class DualArmRaisePlank(CooperativeMovePlank):
         )
         self.torso_size = np.asarray(torso_size, dtype=np.float64)
 
-    def build_arena(self):
-        arena = make_arena_spec(name=self.name)
+    def add_fixtures(self, arena):
         if any(config.kind != "virtual" for config in self.robots.values()):
             arena.worldbody.add_geom(name="torso", type=mujoco.mjtGeom.mjGEOM_BOX, size=self.torso_size.tolist(),
                                      pos=[0.0, 0.0, self.torso_size[2]], rgba=[0.35, 0.4, 0.5, 1],
                                      contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY)
-        self.add_plank(arena)
-        return arena, self.attach_robots(arena)
 
     def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
         touching = torch.from_numpy(self.grasp.touching.astype(np.float64))

@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 import torch
 
-from unn_rl.envs.arena import AttachedRobot, attach_robot
+from unn_rl.envs.arena import AttachedRobot, attach_robot, make_arena_spec
 from unn_rl.envs.grasp import WeldGrasp
 from unn_rl.envs.ik import solve_ik
 from unn_rl.envs.physics import BatchedPhysics
@@ -100,6 +100,15 @@ class PlankTask(Task):
     def plank_start(self) -> np.ndarray:
         """Where the plank's centre rests at the start, before the random shift (m)."""
         return self.support_pos + np.array([0.0, 0.0, self.support_size[2] + self.plank_size[2]])
+
+    def build_arena(self):
+        arena = make_arena_spec(name=self.name)
+        self.add_fixtures(arena)
+        self.add_plank(arena)
+        return arena, self.attach_robots(arena)
+
+    def add_fixtures(self, arena: mujoco.MjSpec) -> None:  # noqa: B027 (optional hook)
+        """Adds a task's fixed geometry besides the support (e.g. a torso the arms stand on)."""
 
     def add_plank(self, arena: mujoco.MjSpec) -> None:
         """Adds the support and the plank resting on it."""

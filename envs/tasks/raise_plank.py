@@ -22,7 +22,6 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import torch
 
-from unn_rl.envs.arena import make_arena_spec
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_config import RobotConfig
 from unn_rl.envs.tasks.plank import PlankTask
@@ -76,11 +75,6 @@ class RaisePlank(PlankTask):
         if height_scale <= 0:
             raise ValueError(f"height_scale must be positive, got {height_scale}")
         self.target_height, self.height_scale, self.height_threshold = target_height, height_scale, height_threshold
-
-    def build_arena(self):
-        arena = make_arena_spec(name=self.name)
-        self.add_plank(arena)
-        return arena, self.attach_robots(arena)
 
     def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
         linear, angular = self.plank_velocity(physics)
