@@ -8,6 +8,7 @@ from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
 from unn_rl import keys
+from unn_rl.config import PPOConfig
 from unn_rl.contract import ContractError
 from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.reacher import Reacher
@@ -24,6 +25,7 @@ from unn_rl.modules.task_module import make_task_network, task_contract, task_in
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline, ppo_keys
+from unn_rl.ppo import make_loss
 from unn_rl.routing import network_stage
 from unn_rl.store import load_module, save_module
 
@@ -168,6 +170,34 @@ def test_ppo_loss_trains_only_the_sampled_stage(kuka_env):
     assert all(p.grad is not None and torch.isfinite(p.grad).all() for p in task.parameters())
     assert task.mlp[0].weight.grad.abs().sum() > 0
     assert all(p.grad is None for p in limbs[0].output.parameters())
+
+
+def test_ppo_loss_stops_at_the_sampled_stage_with_the_full_pipelines_figures(kuka_env):
+    # make_loss skips the frozen stages after the sample (here an output module with its DLS
+    # prior): every loss figure and gradient is the full pipeline's, the entropy's draw included.
+    limbs = [make_limb_modules(limb, prior="dls") for limb in kuka_env.limbs]
+    task = make_task_network(1, 7)
+    policy = make_unn_pipeline(limbs, task, trained="task")
+    critic = ValueOperator(make_mlp(7, 1, (16,)), in_keys=["task_obs"])
+    cfg = PPOConfig()
+    loss, advantage = make_loss(policy, critic, keys.TASK_STAGE, cfg)
+    full = ClipPPOLoss(policy, critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
+                       critic_coeff=cfg.critic_coef, loss_critic_type="l2", normalize_advantage=cfg.normalize_advantage)
+    full.set_keys(**dict(zip(("action", "sample_log_prob"), ppo_keys(keys.TASK_STAGE))))
+    with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
+        data = advantage(kuka_env.rollout(5, policy, break_when_any_done=False)).reshape(-1)
+    figures = []
+    for module in (full, loss):
+        task.zero_grad(set_to_none=True)
+        torch.manual_seed(0)
+        out = module(data)
+        (out["loss_objective"] + out["loss_entropy"]).backward()
+        figures.append((out, [p.grad.clone() for p in task.parameters()]))
+    (expected, expected_grads), (got, grads) = figures
+    for name in ("loss_objective", "loss_critic", "loss_entropy", "kl_approx", "clip_fraction"):
+        torch.testing.assert_close(got[name], expected[name], rtol=0, atol=0)
+    for grad, expected_grad in zip(grads, expected_grads):
+        torch.testing.assert_close(grad, expected_grad, rtol=0, atol=0)
 
 
 def test_swapping_robot_modules_keeps_task_module_bit_identical(tmp_path):

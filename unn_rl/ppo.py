@@ -22,13 +22,12 @@ import dataclasses
 import math
 import os
 import time
-import warnings
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 import torch
 from tensordict import TensorDictBase
-from tensordict.nn import TensorDictModule
+from tensordict.nn import ProbabilisticTensorDictModule, ProbabilisticTensorDictSequential, TensorDictModule
 from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
@@ -82,12 +81,25 @@ def make_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueO
     return ValueOperator(mlp, in_keys=in_keys)
 
 
-def make_loss(actor: TensorDictModule, critic: TensorDictModule, stage: str, cfg: PPOConfig
+def up_to_sampled_stage(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
+    """The pipeline's modules up to its trained stage's sampling, sharing their parameters.
+
+    What comes after the sample (its router, the frozen stages downstream) does not change the
+    sample's distribution. Left in, tensordict treats the pipeline as a composite distribution and
+    runs all of it, the output modules' DLS prior included, on every PPO minibatch.
+    """
+    modules = list(actor.module)
+    last = max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
+    return ProbabilisticTensorDictSequential(*modules[: last + 1])
+
+
+def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule, stage: str, cfg: PPOConfig
               ) -> tuple[ClipPPOLoss, GAE]:
     """ClipPPOLoss on the trained stage's sample and log-prob, and the GAE that feeds it.
 
     Args:
-        actor: the pipeline (a ProbabilisticTensorDictSequential) with ``stage`` trained.
+        actor: the pipeline with ``stage`` trained; the loss runs it up to the stage's sample
+            (:func:`up_to_sampled_stage`).
         critic: the value network (:func:`make_value_network`).
         stage: the trained stage (its :func:`~unn_rl.pipeline.ppo_keys` are the action pair).
         cfg: clip, entropy and critic coefficients, gamma and lambda.
@@ -95,7 +107,7 @@ def make_loss(actor: TensorDictModule, critic: TensorDictModule, stage: str, cfg
     Returns:
         The loss module and the advantage module.
     """
-    loss = ClipPPOLoss(actor, critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
+    loss = ClipPPOLoss(up_to_sampled_stage(actor), critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
                        critic_coeff=cfg.critic_coef, loss_critic_type="l2",
                        normalize_advantage=cfg.normalize_advantage)
     action, log_prob = ppo_keys(stage)
@@ -239,57 +251,52 @@ def train(
     bar = tqdm(total=cfg.total_frames, initial=frames, unit="frame", unit_scale=True, dynamic_ncols=True,
                disable=not logger.cfg.progress_bar, mininterval=1.0)
     try:
-        with warnings.catch_warnings():
-            # The trained stage is followed by its router, so tensordict treats the actor as a
-            # composite distribution, while the stage's log-prob is one tensor by design
-            # (unn_rl.keys); ClipPPOLoss then sums the per-key log-probs, which is what is meant.
-            warnings.filterwarnings("ignore", message="You are using a composite distribution")
-            t_batch = time.perf_counter()
-            for data in collector:
-                if batch_transform is not None:
-                    data = batch_transform(data)
-                returns, lengths = episodes.update(data)
-                lr = cfg.lr * (1.0 - frames / cfg.total_frames) if cfg.anneal_lr else cfg.lr
-                for group in optimizer.param_groups:
-                    group["lr"] = lr
-                figures = collections.defaultdict(list)
-                for _ in range(cfg.epochs):
-                    with torch.no_grad():
-                        data = advantage(data)  # recomputed each epoch, as the critic moves
-                    buffer.extend(data.reshape(-1))
-                    for minibatch in buffer:
-                        losses = loss_module(minibatch)
-                        total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
-                        optimizer.zero_grad(set_to_none=True)
-                        total.backward()
-                        grad_norm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
-                        optimizer.step()
-                        for name in LOSS_FIGURES:
-                            if name in losses.keys():
-                                figures[name].append(losses[name].detach().mean().item())
-                        figures["grad_norm"].append(grad_norm.item())
-                collector.update_policy_weights_()
+        t_batch = time.perf_counter()
+        for data in collector:
+            if batch_transform is not None:
+                data = batch_transform(data)
+            returns, lengths = episodes.update(data)
+            lr = cfg.lr * (1.0 - frames / cfg.total_frames) if cfg.anneal_lr else cfg.lr
+            for group in optimizer.param_groups:
+                group["lr"] = lr
+            figures = collections.defaultdict(list)
+            for _ in range(cfg.epochs):
+                with torch.no_grad():
+                    data = advantage(data)  # recomputed each epoch, as the critic moves
+                buffer.extend(data.reshape(-1))
+                for minibatch in buffer:
+                    losses = loss_module(minibatch)
+                    total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+                    optimizer.zero_grad(set_to_none=True)
+                    total.backward()
+                    grad_norm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+                    optimizer.step()
+                    for name in LOSS_FIGURES:
+                        if name in losses.keys():
+                            figures[name].append(losses[name].detach().mean().item())
+                    figures["grad_norm"].append(grad_norm.item())
+            collector.update_policy_weights_()
 
-                frames += data.numel()
-                batches += 1
-                now = time.perf_counter()
-                elapsed += now - t_batch
-                if returns:
-                    last_return = mean_or_nan(returns)
-                row = {
-                    "batch": batches, "frames": frames, "time_s": round(elapsed, 3),
-                    "frames_per_s": round(data.numel() / (now - t_batch), 2),
-                    "episode_return": mean_or_nan(returns), "episode_length": mean_or_nan(lengths), "episodes": len(returns),
-                    "lr": lr,
-                    **{f"info/{name}": data["next", INFO, name].float().mean().item() for name in info_names},
-                    **{f"loss/{name}": mean_or_nan(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
-                }
-                logger.log(row)
-                if batches % cfg.checkpoint_every == 0 or frames >= cfg.total_frames:
-                    checkpoint()
-                bar.update(data.numel())
-                bar.set_postfix(fps=f"{row['frames_per_s']:.0f}", ret=f"{last_return:.3g}", refresh=False)
-                t_batch = time.perf_counter()
+            frames += data.numel()
+            batches += 1
+            now = time.perf_counter()
+            elapsed += now - t_batch
+            if returns:
+                last_return = mean_or_nan(returns)
+            row = {
+                "batch": batches, "frames": frames, "time_s": round(elapsed, 3),
+                "frames_per_s": round(data.numel() / (now - t_batch), 2),
+                "episode_return": mean_or_nan(returns), "episode_length": mean_or_nan(lengths), "episodes": len(returns),
+                "lr": lr,
+                **{f"info/{name}": data["next", INFO, name].float().mean().item() for name in info_names},
+                **{f"loss/{name}": mean_or_nan(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
+            }
+            logger.log(row)
+            if batches % cfg.checkpoint_every == 0 or frames >= cfg.total_frames:
+                checkpoint()
+            bar.update(data.numel())
+            bar.set_postfix(fps=f"{row['frames_per_s']:.0f}", ret=f"{last_return:.3g}", refresh=False)
+            t_batch = time.perf_counter()
     finally:
         bar.close()
         collector.shutdown(close_env=bool(workers))  # the workers' envs are the collector's own
