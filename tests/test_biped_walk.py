@@ -8,13 +8,14 @@ from torchrl.envs.utils import check_env_specs
 
 from unn_rl import keys
 from unn_rl.config import ConfigError, PPOConfig, load_section
-from unn_rl.envs.robot_config import load_robot_config
+from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.biped_walk import PELVIS, BipedWalk
 from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.modes import UNNMode, make_mode_policy
 
-PAIRINGS = [("leg_type1", "leg_type1"), ("leg_type1", "leg_type2")]
+LEGS = [name for name in available_robots() if load_robot_config(name).kind == "leg"]
+PAIRINGS = [(left, right) for left in LEGS for right in LEGS]  # Table 2 uses Leg 1/1 and Leg 1/2
 
 
 def _env(left, right, batch_size=4, **kwargs):
@@ -35,7 +36,7 @@ def test_specs_and_random_episode(left, right):
 
 
 def test_observation_matches_mujoco_and_distance_is_displacement():
-    env = _env(*PAIRINGS[1], batch_size=2)
+    env = _env("leg_type1", "leg_type2", batch_size=2)
     td = env.reset()
     generator = torch.Generator().manual_seed(0)
     distance = torch.zeros(2)
@@ -58,7 +59,7 @@ def test_observation_matches_mujoco_and_distance_is_displacement():
 
 
 def test_stance_puts_the_lower_foot_on_the_floor():
-    env = _env(*PAIRINGS[1], batch_size=1, reset_noise=0.0)
+    env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0)
     env.reset()
     data = env.physics.data_for(0)
     bottoms = [data.geom_xpos[env.model.geom(f"{limb}/foot").id][2] - env.model.geom_size[
@@ -77,7 +78,7 @@ def test_bad_robots_and_postures_are_refused():
 
 def test_unn_drives_both_legs_with_the_shipped_modules():
     """One task module, the shipped Leg Type 1 and 2 output modules: the Fig. 5 pipeline runs."""
-    env = _env(*PAIRINGS[1], batch_size=2)
+    env = _env("leg_type1", "leg_type2", batch_size=2)
     policy = make_mode_policy(UNNMode(), env, frames_per_batch=2)
     rollout = env.rollout(5, policy.actor, break_when_any_done=False)
     assert rollout[keys.TASK_STAGE, "sample"].shape[-1] == 2 * keys.COMMAND_DIM
