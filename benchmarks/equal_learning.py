@@ -70,6 +70,11 @@ def main(argv: list[str] | None = None) -> None:
         (row,) = load_rows(folder)
         jobs[name] = row["jobs"]
         runs[name] = [json.load(open(os.path.join(job["folder"], "run_info.json"))) for job in jobs[name]]
+        # train.py skips a finished run folder, so a folder of an earlier budget would be reported as is.
+        for job, info in zip(jobs[name], runs[name]):
+            if info["frames"] != args.frames:
+                raise SystemExit(f"{job['folder']} trained {info['frames']} frames, not {args.frames}: "
+                                 "use another --out")
     fast, slow = BATCHES
     # Every logged batch's frame count, the same for both (frames_per_batch is a multiple of both batches).
     frames = jobs[slow][0]["curve"][0]
