@@ -48,6 +48,14 @@ def test_report_writes_the_table_and_curves(multirun, tmp_path, capsys):
     assert provenance["jobs"] == 22 and provenance["commits"] and provenance["job_wall_s_sum"] > 0
 
 
+def test_report_of_another_metric_leaves_the_paper_out(multirun, tmp_path):
+    sweep, _ = multirun
+    assert report_main([str(sweep), "--out", str(tmp_path), "--metric", "sum/paddle_hits"]) == 0
+    table = (tmp_path / "table.md").read_text()
+    assert "| UNN original | Kuka | 100% |" in table and "18.74" not in table
+    assert report_main([str(sweep), "--out", str(tmp_path), "--metric", "sum/nothing"]) == 2
+
+
 def test_relaunch_skips_finished_jobs(multirun):
     sweep, command = multirun
     before = {p: os.path.getmtime(os.path.join(sweep, p, "eval.json")) for p in os.listdir(sweep)

@@ -39,7 +39,7 @@ class ReportError(ValueError):
     """A multirun folder the report cannot read; the message names the folder or file."""
 
 
-def _load_job(folder: str) -> dict[str, Any] | None:
+def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
     config_path = os.path.join(folder, ".hydra", "config.yaml")
     if not os.path.isfile(config_path):
         return None
@@ -50,6 +50,8 @@ def _load_job(folder: str) -> dict[str, Any] | None:
     missing = [field for field in ROW_FIELDS if field not in row]
     if missing:
         raise ReportError(f"{config_path}: row is missing {missing}")
+    if metric is not None:  # another figure than the paper's: the paper's column does not apply
+        row = {**row, "metric": metric, "paper": None}
     eval_path = os.path.join(folder, "eval.json")
     if not os.path.isfile(eval_path):
         raise ReportError(f"{folder}: no eval.json; the job did not finish (re-launch the multirun to resume it)")
@@ -80,8 +82,13 @@ def _read_curve(path: str) -> tuple[np.ndarray, np.ndarray] | None:
     return np.asarray(frames), np.asarray(returns)
 
 
-def load_rows(multirun_dir: str) -> list[dict[str, Any]]:
+def load_rows(multirun_dir: str, metric: str | None = None) -> list[dict[str, Any]]:
     """Every row of a multirun, its jobs gathered, in the experiment's order.
+
+    Args:
+        multirun_dir: the multirun folder.
+        metric: an evaluation figure (``sum/<name>`` or ``final/<name>``) to report instead of
+            each row's own (its ``row.metric``); the paper's figures are then left out.
 
     Raises:
         ReportError: the folder has no job, or a job is incomplete or malformed.
@@ -89,7 +96,7 @@ def load_rows(multirun_dir: str) -> list[dict[str, Any]]:
     if not os.path.isdir(multirun_dir):
         raise ReportError(f"{multirun_dir}: no such folder")
     jobs = [job for entry in sorted(os.listdir(multirun_dir))
-            if (job := _load_job(os.path.join(multirun_dir, entry))) is not None]
+            if (job := _load_job(os.path.join(multirun_dir, entry), metric)) is not None]
     if not jobs:
         raise ReportError(f"{multirun_dir}: no job folders (with .hydra/config.yaml) in it")
     rows = collections.OrderedDict()
@@ -165,9 +172,12 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
     return path
 
 
-def write_report(multirun_dir: str, out: str, title: str) -> dict[str, str]:
-    """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, commands, wall time) to ``out``."""
-    rows = load_rows(multirun_dir)
+def write_report(multirun_dir: str, out: str, title: str, metric: str | None = None) -> dict[str, str]:
+    """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, commands, wall time) to ``out``.
+
+    ``metric`` replaces every row's metric (see :func:`load_rows`).
+    """
+    rows = load_rows(multirun_dir, metric)
     os.makedirs(out, exist_ok=True)
     table_path = os.path.join(out, "table.md")
     with open(table_path, "w") as f:
@@ -194,9 +204,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("multirun_dir", help="the multirun folder (hydra.sweep.dir)")
     parser.add_argument("--out", default=None, help="where to write the report (default: the multirun folder)")
     parser.add_argument("--title", default="learning curves", help="the figure's title")
+    parser.add_argument("--metric", default=None,
+                        help="report this evaluation figure (e.g. sum/carry) instead of each row's; no paper column")
     args = parser.parse_args(argv)
     try:
-        paths = write_report(args.multirun_dir, args.out or args.multirun_dir, args.title)
+        paths = write_report(args.multirun_dir, args.out or args.multirun_dir, args.title, args.metric)
     except ReportError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
