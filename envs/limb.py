@@ -1,6 +1,7 @@
 """A limb: one robot attached in a task's arena, with its joints, actuators and kinematic chain."""
 from __future__ import annotations
 
+import copy
 import dataclasses
 
 import mujoco
@@ -90,3 +91,27 @@ class Limb:
             rot = quat_to_matrix(torch.from_numpy(qpos[:, 3:7])).numpy()
             ctrl[:, 3:] = np.einsum("bji,bj->bi", rot, ctrl[:, 3:])
         return ctrl
+
+
+class EffectorPose:
+    """A limb's effector pose in float64 for a task's observation, reward and metrics.
+
+    They all read the pose of the same state, so it is computed once per physics state (the
+    physics' ``version``). The chain is a float64 copy: the env's own float32 chain serves the
+    input module.
+
+    Args:
+        limb: the limb.
+    """
+
+    def __init__(self, limb: Limb):
+        self.limb = limb
+        self.chain = copy.deepcopy(limb.chain).double()
+        self._version, self._pose = None, None
+
+    def __call__(self, physics) -> tuple[torch.Tensor, torch.Tensor]:
+        """Effector position (batch, 3) and rotation (batch, 3, 3) of every simulation of ``physics``."""
+        if self._version != physics.version:
+            self._pose = self.chain(torch.from_numpy(physics.qpos[:, self.limb.qpos_indices]))
+            self._version = physics.version
+        return self._pose

@@ -16,7 +16,6 @@ robot's own effector axes.
 """
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping, Sequence
 
 import mujoco
@@ -26,6 +25,7 @@ import torch
 from unn_rl.envs.arena import AttachedRobot, attach_robot, make_arena_spec
 from unn_rl.envs.grasp import WeldGrasp
 from unn_rl.envs.ik import solve_ik
+from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
 from unn_rl.envs.robot_config import RobotConfig
@@ -136,10 +136,9 @@ class PlankTask(Task):
         joint = model.joint(PLANK)
         self._plank_qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
         self._plank_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
-        self._chains = [copy.deepcopy(limb.chain).double() for limb in limbs]  # the env keeps its float32 ones
-        self._cached_version, self._cached_effectors = None, None
+        self._poses = [EffectorPose(limb) for limb in limbs]
         self.grasp.bind(model, batch_size)
-        self._ready_qpos = [self._solve_ready(model, limb, chain) for limb, chain in zip(limbs, self._chains)]
+        self._ready_qpos = [self._solve_ready(model, limb, pose.chain) for limb, pose in zip(limbs, self._poses)]
 
     def _solve_ready(self, model: mujoco.MjModel, limb, chain) -> np.ndarray:
         home = np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64)
@@ -189,14 +188,11 @@ class PlankTask(Task):
 
     def effectors(self, physics: BatchedPhysics) -> list[tuple[torch.Tensor, torch.Tensor]]:
         """Each limb's effector position (batch, 3) and rotation from its home (batch, 3, 3), in limb order."""
-        # Observation, reward and metrics all read the poses of the same state: compute them once.
-        if self._cached_version != physics.version:
-            self._cached_effectors = []
-            for limb, chain in zip(self.limbs, self._chains):
-                pos, rot = chain(torch.from_numpy(physics.qpos[:, limb.qpos_indices]))
-                self._cached_effectors.append((pos, rot @ chain.home_rot.transpose(-1, -2)))
-            self._cached_version = physics.version
-        return self._cached_effectors
+        effectors = []
+        for pose in self._poses:
+            pos, rot = pose(physics)
+            effectors.append((pos, rot @ pose.chain.home_rot.transpose(-1, -2)))
+        return effectors
 
     def in_effector_frame(self, physics: BatchedPhysics, limb: int, point: torch.Tensor) -> torch.Tensor:
         """A world point (batch, 3) seen from limb ``limb``'s effector, in its frame (see the module docstring)."""

@@ -21,7 +21,6 @@ Metrics (averaged over limbs): ``position_error`` (m) and ``orientation_error`` 
 """
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping, Sequence
 
 import mujoco
@@ -30,6 +29,7 @@ import torch
 
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.ik import solve_ik
+from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_config import RobotConfig
 from unn_rl.envs.tasks.base import Task
@@ -42,8 +42,8 @@ class _LimbTarget:
     """One limb's chain, limits, posture and current target."""
 
     def __init__(self, limb, model, batch_size: int, posture: np.ndarray):
-        # A float64 copy: the env's own chain also serves the float32 input module.
-        self.limb, self.chain = limb, copy.deepcopy(limb.chain).double()
+        self.limb, self.effector = limb, EffectorPose(limb)
+        self.chain = self.effector.chain
         joint_ids = [model.joint(n).id for n in limb.chain.joint_names]
         self.lower = torch.tensor(model.jnt_range[joint_ids, 0])
         self.upper = torch.tensor(model.jnt_range[joint_ids, 1])
@@ -51,19 +51,11 @@ class _LimbTarget:
         self.pos = torch.zeros(batch_size, 3, dtype=torch.float64)
         self.rot = torch.eye(3, dtype=torch.float64).repeat(batch_size, 1, 1)
         self.reference = torch.zeros(batch_size, limb.nq, dtype=torch.float64)
-        self._cached_version, self._cached_pose = None, None
 
     def draw(self, rngs: list[np.random.Generator], fraction: float) -> np.ndarray:
         lo, hi = self.lower.numpy(), self.upper.numpy()
         mid, half = (lo + hi) / 2, fraction * (hi - lo) / 2
         return np.stack([mid + half * rng.uniform(-1, 1, len(lo)) for rng in rngs])
-
-    def effector(self, physics: BatchedPhysics):
-        # Observation, reward and metrics all need the pose of the same state: compute it once.
-        if self._cached_version != physics.version:
-            self._cached_pose = self.chain(torch.from_numpy(physics.qpos[:, self.limb.qpos_indices]))
-            self._cached_version = physics.version
-        return self._cached_pose
 
 
 class Reacher(Task):

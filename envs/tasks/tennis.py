@@ -20,7 +20,6 @@ Metrics: ``bounces`` and ``paddle_hits``.
 """
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping, Sequence
 
 import mujoco
@@ -28,6 +27,7 @@ import numpy as np
 import torch
 
 from unn_rl.envs.arena import attach_robot, make_arena_spec
+from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
 from unn_rl.envs.robot_config import RobotConfig
@@ -128,7 +128,7 @@ class Tennis(Task):
         self._ball_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 3)
         self._wall_sensor = model.sensor_adr[model.sensor("ball_wall").id]
         self._paddle_sensor = model.sensor_adr[model.sensor("ball_paddle").id]
-        self.chain = copy.deepcopy(limbs[0].chain).double()  # float64 copy; the env keeps its float32 one
+        self.paddle = EffectorPose(limbs[0])
         self.armed = np.zeros(batch_size, dtype=bool)  # the paddle touched the ball since the last wall contact
         self._in_wall_contact = np.zeros(batch_size, dtype=bool)
         self._in_paddle_contact = np.zeros(batch_size, dtype=bool)
@@ -177,7 +177,7 @@ class Tennis(Task):
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         bounces, hits = self._count_events(sensordata)
         self._events = (bounces, hits)
-        paddle, _ = self.chain(torch.from_numpy(physics.qpos[:, self.limbs[0].qpos_indices]))
+        paddle, _ = self.paddle(physics)
         ball, _ = self.ball(physics)
         distance2 = ((paddle - torch.from_numpy(ball)) ** 2).sum(-1)
         return {"bounce": torch.from_numpy(bounces), "paddle_hit": torch.from_numpy(hits),
