@@ -8,6 +8,8 @@ a batched torch solver on our own FK serves every robot at once.
 """
 from __future__ import annotations
 
+import mujoco
+import numpy as np
 import torch
 
 from unn_rl.modules.kinematics import KinematicChain
@@ -60,3 +62,49 @@ def solve_ik(
         dq = dq + torch.einsum("bij,bj->bi", null, posture_gain * (posture - q))
         q = torch.minimum(torch.maximum(q + dq, lower), upper)
     return q
+
+
+def solve_ready_pose(
+    model: mujoco.MjModel, chain: KinematicChain, target: np.ndarray, orientation_weight: float = 0.0,
+    tolerance: float = 0.01,
+) -> np.ndarray:
+    """The joint positions that put a chain's effector at a task's start point, solved from home.
+
+    The position is solved first; then, when ``orientation_weight`` is positive, the effector's
+    home orientation is sought from there with that weight, or a third or a tenth of it, the
+    first that keeps the position within ``tolerance`` (an arm with few DoF may only reach the
+    point tilted, and then starts tilted).
+
+    Args:
+        model: the compiled model (home positions and joint limits).
+        chain: the limb's chain (float64), in the frame ``target`` is given in.
+        target: (3,) the effector's start position (m).
+        orientation_weight: weight of keeping the effector's home orientation (m/rad).
+        tolerance: the largest position error accepted (m).
+
+    Returns:
+        (nq,) joint positions.
+
+    Raises:
+        ValueError: the point is out of the chain's reach, naming the point and the error.
+    """
+    home = np.asarray(model.qpos0[chain.qpos_indices.numpy()], dtype=np.float64)
+    joints = [model.joint(name).id for name in chain.joint_names]
+    lower, upper = (torch.from_numpy(model.jnt_range[joints, k].copy()) for k in (0, 1))
+    q = torch.from_numpy(home)[None]
+    _, home_rot = chain(q)
+    goal = torch.as_tensor(target, dtype=torch.float64)[None]
+
+    def error(solution):
+        return float((chain(solution)[0] - goal).norm())
+
+    ready = solve_ik(chain, goal, home_rot, q, q[0], lower, upper, iterations=200, orientation_weight=0.0)
+    if error(ready) > tolerance:
+        raise ValueError(f"start point {list(np.asarray(target).tolist())} is out of reach of the chain to "
+                         f"{chain.tip_site!r} ({error(ready):.3f} m off); choose one nearer its base")
+    for weight in (orientation_weight, orientation_weight / 3, orientation_weight / 10) if orientation_weight > 0 else ():
+        level = solve_ik(chain, goal, home_rot, ready, ready[0], lower, upper, iterations=300,
+                         orientation_weight=weight, posture_gain=0.0)
+        if error(level) <= tolerance:
+            return level[0].numpy()
+    return ready[0].numpy()

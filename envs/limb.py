@@ -43,8 +43,12 @@ class Limb:
         chain = KinematicChain(model, robot.name(EFFECTOR_SITE))
         own = [j for j in chain.joint_names if j.startswith(robot.prefix)]
         if len(own) != len(chain.joint_names):
-            # The chain runs through another robot (an arm on a mobile base): keep the arm's own joints.
-            root = model.body(model.jnt_bodyid[model.joint(own[0]).id]).parentid[0]
+            # The chain runs through another robot (an arm on a mobile base): keep the limb's own
+            # joints, expressed in the frame of the body it is mounted on, so every robot on the
+            # same mount (an arm on its pedestal, a virtual effector) reports in the same frame.
+            root = model.jnt_bodyid[model.joint(own[0]).id]
+            while model.body(root).name.startswith(robot.prefix):
+                root = model.body_parentid[root]
             chain = KinematicChain(model, robot.name(EFFECTOR_SITE), root_body=model.body(root).name)
         actuators = [a for a in range(model.nu) if model.actuator(a).name.startswith(robot.prefix)]
         if robot.config.kind == "virtual":
@@ -73,6 +77,11 @@ class Limb:
     def is_virtual(self) -> bool:
         """Whether this is the HCL virtual effector, whose action is the effector command itself."""
         return self.robot.config.kind == "virtual"
+
+    @property
+    def is_base(self) -> bool:
+        """Whether this is a mobile base, whose output module is always the analytic one."""
+        return self.robot.config.kind == "mobile_base"
 
     def ctrl(self, action: np.ndarray, qpos: np.ndarray) -> np.ndarray:
         """Actuator controls for normalised actions.

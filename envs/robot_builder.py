@@ -17,7 +17,7 @@ import math
 import mujoco
 import numpy as np
 
-from unn_rl.envs.robot_config import RobotConfig
+from unn_rl.envs.robot_config import JOINT_DOF, RobotConfig
 
 EFFECTOR_SITE = "effector"
 BASE_BODY = "base"
@@ -26,7 +26,8 @@ WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
 FLOOR_CONTYPE = 4
 
 _GEOM = mujoco.mjtGeom
-_JOINT_TYPES = {"hinge": mujoco.mjtJoint.mjJNT_HINGE, "slide": mujoco.mjtJoint.mjJNT_SLIDE}
+_JOINT_TYPES = {"hinge": mujoco.mjtJoint.mjJNT_HINGE, "slide": mujoco.mjtJoint.mjJNT_SLIDE,
+                "ball": mujoco.mjtJoint.mjJNT_BALL}
 # Default effector shapes (half-sizes, metres) when the config gives none.
 _EFFECTOR_SIZES = {
     "paddle": (0.012, 0.11, 0.11),
@@ -72,9 +73,11 @@ def _add_effector_geom(body: mujoco.MjsBody, cfg: RobotConfig, rgba: list[float]
 def _add_actuators(spec: mujoco.MjSpec, cfg: RobotConfig) -> None:
     act_cfg = cfg.actuation
     for joint in cfg.joints:
-        gears = [np.eye(6)[k] for k in range(6)] if joint.type == "free" else [np.eye(6)[0]]
-        for k, gear in enumerate(gears):
-            name = f"{joint.name}_v{k}" if joint.type == "free" else f"{joint.name}_v"
+        # One servo per DoF: a ball (free) joint's gear picks one of its 3 (6) velocity components.
+        ndof = JOINT_DOF.get(joint.type, 1)
+        for k in range(ndof):
+            gear = np.eye(6)[k]
+            name = f"{joint.name}_v{k}" if ndof > 1 else f"{joint.name}_v"
             act = spec.add_actuator(name=name, target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
             act.gear = gear.tolist()
             act.set_to_velocity(kv=act_cfg.kv)

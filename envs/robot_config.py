@@ -22,7 +22,9 @@ import yaml
 from unn_rl.conf import ROBOT_CONF_DIR
 
 ROBOT_KINDS = ("arm", "leg", "virtual", "mobile_base")
-JOINT_TYPES = ("hinge", "slide", "free")
+JOINT_TYPES = ("hinge", "slide", "ball", "free")
+# Joints that turn about any axis: they take no axis, no range, and several DoF.
+JOINT_DOF = {"ball": 3, "free": 6}
 EFFECTOR_TYPES = ("paddle", "gripper", "suction", "foot", "point", "none")
 ACTUATION_TYPES = ("velocity",)
 
@@ -106,8 +108,8 @@ class RobotConfig:
 
     @property
     def dof(self) -> int:
-        """Degrees of freedom (a free joint counts 6)."""
-        return sum(6 if j.type == "free" else 1 for j in self.joints)
+        """Degrees of freedom (a ball joint counts 3, a free joint 6)."""
+        return sum(JOINT_DOF.get(j.type, 1) for j in self.joints)
 
     def with_tool(self, tool: str, size: tuple[float, ...]) -> RobotConfig:
         """The same robot holding another tool (a task's paddle, gripper or suction pad) at its effector point."""
@@ -166,7 +168,7 @@ def _parse_joint(r: _Reader, data: Any, field: str, default_max_velocity: float)
     name = str(r.get(data, "name", f"{field}."))
     jtype = r.choice(r.get(data, "type", f"{field}.", "hinge"), f"{field}.type", JOINT_TYPES)
     axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
-    if jtype != "free":
+    if jtype not in JOINT_DOF:
         axis = r.vector(r.get(data, "axis", f"{field}."), f"{field}.axis", 3)
         norm = math.sqrt(sum(a * a for a in axis))
         if norm < 1e-9:
@@ -174,8 +176,8 @@ def _parse_joint(r: _Reader, data: Any, field: str, default_max_velocity: float)
         axis = tuple(a / norm for a in axis)
     jrange = None
     if "range" in data and data["range"] is not None:
-        if jtype == "free":
-            raise r.fail(f"{field}.range", "a free joint has no range")
+        if jtype in JOINT_DOF:
+            raise r.fail(f"{field}.range", f"a {jtype} joint has no range")
         lo, hi = r.vector(data["range"], f"{field}.range", 2)
         if lo >= hi:
             raise r.fail(f"{field}.range", f"lower bound must be below upper bound, got {[lo, hi]}")

@@ -32,11 +32,10 @@ import torch
 from tensordict.nn import TensorDictModule
 
 from unn_rl import keys
-from unn_rl.envs.robot_config import RobotConfig
+from unn_rl.envs.robot_config import JOINT_DOF, RobotConfig
 from unn_rl.modules.kinematics import KinematicChain
 
-_DOFS = {"free": 6}  # DoF per joint type; hinge and slide have one
-_QPOS = {"free": 7}
+_QPOS = {"ball": 4, "free": 7}  # position coordinates per joint type; hinge and slide have one
 
 
 class AnalyticOutputModule(torch.nn.Module):
@@ -87,12 +86,12 @@ class AnalyticOutputModule(torch.nn.Module):
         max_velocity, lower, upper, qpos_index = [], [], [], []
         q_offset = 0
         for joint in joints:
-            ndof = _DOFS.get(joint.type, 1)
+            ndof = JOINT_DOF.get(joint.type, 1)
             lo, hi = joint.range if joint.range is not None else (-torch.inf, torch.inf)
             max_velocity += [joint.max_velocity] * ndof
             lower += [lo] * ndof
             upper += [hi] * ndof
-            # A free joint has no limit, so its DoF read any coordinate: the bounds are infinite.
+            # A ball or free joint has no limit, so its DoF read any coordinate: the bounds are infinite.
             qpos_index += [q_offset] * ndof
             q_offset += _QPOS.get(joint.type, 1)
         if len(max_velocity) != chain.nv or q_offset != chain.nq:

@@ -134,7 +134,7 @@ def test_bad_plank_settings_are_refused():
         _task(CooperativeMovePlank, {"left": "leg_type1", "right": "kuka"})
     with pytest.raises(ValueError, match="ready must give a position for each limb"):
         _task(RaisePlank, {"arm": "kuka"}, ready={"left": (0.3, 0.0, 0.7)})
-    with pytest.raises(ValueError, match="out of reach of robot 'kuka'"):
+    with pytest.raises(ValueError, match=r"ready point of limb 'arm' \(robot 'kuka'\).*out of reach"):
         UNNEnv(_task(RaisePlank, {"arm": "kuka"}, ready={"arm": (3.0, 0.0, 0.7)}), batch_size=1)
     with pytest.raises(ValueError, match="plank_size needs 3 values"):
         _task(RaisePlank, {"arm": "kuka"}, plank_size=(0.1, 0.2))

@@ -19,8 +19,9 @@ mode                   what is trained                                          
 =====================  =========================================================  ===============
 
 Robot modules stored by a run, and the pretrained ones under ``modules/pretrained/``, are named
-``<robot>_output.unnmod`` and written with their limb as :data:`unn_rl.keys.ANY_LIMB`, so they
-load on any limb of any task. Task modules are ``<task>_task.unnmod``; baselines
+``<robot>_output.unnmod`` (``<robot>_<limb>_output.unnmod`` when a run trains the robot on several
+limbs) and written with their limb as :data:`unn_rl.keys.ANY_LIMB`, so they load on any limb of
+any task. Task modules are ``<task>_task.unnmod``; baselines
 ``<task>_vanilla.unnmod``.
 """
 from __future__ import annotations
@@ -271,8 +272,8 @@ def vanilla_contract(env: UNNEnv) -> StageContract:
 
 def _output_network(env: UNNEnv, limb, source: str):
     """A limb's output module from ``source``: a stored network, the analytic module or the HCL identity."""
-    if limb.is_virtual:
-        return None  # make_limb_modules gives the HCL identity
+    if limb.is_virtual or limb.is_base:
+        return None  # make_limb_modules gives the HCL identity, or a base's analytic module
     robot = limb.robot.config
     if source == "analytic":
         return make_analytic_output_module(limb.chain, robot, limb.name)
@@ -286,9 +287,15 @@ def _output_network(env: UNNEnv, limb, source: str):
 
 
 def _stored_outputs(env: UNNEnv, limbs) -> list[StoredStage]:
-    return [StoredStage(f"{limb.robot.config.name}_output.unnmod", module.output,
-                        robot_output_contract(limb, limb.robot.config.name, env.control_rate), "robot")
-            for limb, module in zip(env.limbs, limbs) if isinstance(module.output, GaussianMLP)]
+    learned = [(limb, module) for limb, module in zip(env.limbs, limbs) if isinstance(module.output, GaussianMLP)]
+    robots = [limb.robot.config.name for limb, _ in learned]
+    stored = []
+    for limb, module in learned:
+        robot = limb.robot.config.name
+        # A robot on several limbs is trained once per limb: name each file after its limb too.
+        name = f"{robot}_output.unnmod" if robots.count(robot) == 1 else f"{robot}_{limb.name}_output.unnmod"
+        stored.append(StoredStage(name, module.output, robot_output_contract(limb, robot, env.control_rate), "robot"))
+    return stored
 
 
 def _frames(fraction: float, original: int, frames_per_batch: int) -> int:
@@ -329,7 +336,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
                           zero_shot=isinstance(mode, PPOTransferMode))
 
     if isinstance(mode, (UNNMode, HCLMode)):
-        if isinstance(mode, HCLMode) != all(limb.is_virtual for limb in env.limbs):
+        if isinstance(mode, HCLMode) != all(limb.is_virtual for limb in env.limbs if not limb.is_base):
             raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")

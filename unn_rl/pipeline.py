@@ -17,6 +17,7 @@ from tensordict.utils import NestedKey
 
 from unn_rl import keys
 from unn_rl.envs.limb import Limb
+from unn_rl.modules.analytic_output import make_analytic_output_module
 from unn_rl.modules.input_module import make_input_module
 from unn_rl.modules.networks import GaussianMLP
 from unn_rl.modules.output_module import (
@@ -62,13 +63,18 @@ def make_limb_modules(
     Args:
         limb: the env's limb.
         output: its output module; when None, a fresh learned network (the identity for the HCL
-            virtual robot).
+            virtual robot, the analytic module for a mobile base).
         prior: the fresh network's analytic prior (None or ``"dls"``); a given network's prior, if
             it has one, is attached from this limb's chain either way.
     """
-    if output is None:
-        output = (make_identity_output_module(limb.name) if limb.is_virtual
-                  else make_output_network(limb.nq, limb.nv, limb.action_dim, prior=prior))
+    if output is None and limb.is_virtual:
+        output = make_identity_output_module(limb.name)
+    elif output is None and limb.is_base:
+        # A holonomic base's Jacobian is constant and well conditioned: DLS realises its planar
+        # twist exactly, so there is nothing to learn.
+        output = make_analytic_output_module(limb.chain, limb.robot.config, limb.name)
+    elif output is None:
+        output = make_output_network(limb.nq, limb.nv, limb.action_dim, prior=prior)
     if isinstance(output, GaussianMLP):
         attach_output_prior(output, limb.chain, limb.robot.config)
     return LimbModules(limb=limb.name, input=make_input_module(limb.name, limb.chain), output=output)
@@ -108,15 +114,17 @@ def make_unn_pipeline(
         modules.append(task)
 
     if trained == keys.OUTPUT_STAGE:
-        fixed = [m.limb for m in limbs if not isinstance(m.output, GaussianMLP)]
-        if fixed:
-            raise ValueError(f"the output stage is trained, but limb(s) {fixed} have fixed output modules")
-        networks = [m.output for m in limbs]
+        # Every learned output module is trained together; fixed ones (a mobile base's) run as they are.
+        learned = [m for m in limbs if isinstance(m.output, GaussianMLP)]
+        if not learned:
+            raise ValueError(f"the output stage is trained, but every limb of {names} has a fixed output module")
+        modules += [m.output for m in limbs if m not in learned]
+        networks = [m.output for m in learned]
         for net in networks:
             net.requires_grad_(True)
         modules += network_stage(ConcatenatedHeads(networks), keys.OUTPUT_STAGE,
-                                 [k for n in names for k in output_in_keys(n)], [keys.action(n) for n in names],
-                                 [net.out_dim for net in networks], trained=True)
+                                 [k for m in learned for k in output_in_keys(m.limb)],
+                                 [keys.action(m.limb) for m in learned], [net.out_dim for net in networks], trained=True)
     else:
         for m in limbs:
             if isinstance(m.output, GaussianMLP):

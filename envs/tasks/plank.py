@@ -24,7 +24,7 @@ import torch
 
 from unn_rl.envs.arena import AttachedRobot, attach_robot, make_arena_spec
 from unn_rl.envs.grasp import WeldGrasp
-from unn_rl.envs.ik import solve_ik
+from unn_rl.envs.ik import solve_ready_pose
 from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
@@ -141,20 +141,13 @@ class PlankTask(Task):
         self._ready_qpos = [self._solve_ready(model, limb, pose.chain) for limb, pose in zip(limbs, self._poses)]
 
     def _solve_ready(self, model: mujoco.MjModel, limb, chain) -> np.ndarray:
-        home = np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64)
         if limb.is_virtual:
-            return home  # attached at its ready point
-        joints = [model.joint(name).id for name in chain.joint_names]
-        lower, upper = (torch.from_numpy(model.jnt_range[joints, k].copy()) for k in (0, 1))
-        q = torch.from_numpy(home)[None]
-        _, rot = chain(q)
-        target = torch.from_numpy(self.ready[limb.name])[None]
-        ready = solve_ik(chain, target, rot, q, q[0], lower, upper, iterations=200, orientation_weight=0.0)
-        error = float((chain(ready)[0] - target).norm())
-        if error > 0.01:
-            raise ValueError(f"ready point {self.ready[limb.name].tolist()} of limb {limb.name!r} is out of reach of "
-                             f"robot {limb.robot.config.name!r} ({error:.3f} m off); choose one nearer its base")
-        return ready[0].numpy()
+            return np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64)  # attached at its ready point
+        try:
+            return solve_ready_pose(model, chain, self.ready[limb.name])
+        except ValueError as exc:
+            raise ValueError(f"ready point of limb {limb.name!r} (robot {limb.robot.config.name!r}): {exc}") from None
+
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
         for limb, ready in zip(self.limbs, self._ready_qpos):

@@ -1,0 +1,37 @@
+# @package _global_
+# Basket-Ball, the paper's Table 5 (last block): every row, 3 seeds, in one multirun:
+#   python train.py -m experiment=basket_ball_table5
+#   python -m unn_rl.report multirun/basket_ball_table5 --out results/basket_ball --title "Basket-Ball"
+# Rows run in the order listed, one at a time, so each transfer finds its original's stored
+# module; re-launching skips finished jobs and resumes unfinished ones. The budget per original
+# run is ppo.total_frames below, not the paper's (see results/basket_ball/README.md).
+defaults:
+  - override /task: basket_ball
+  - override /logger: local
+task:
+  # Training episodes are shorter than the test's, so each of the 256 simulations sees several
+  # throws within the budget (a catch takes about a second, 50 steps); test episodes have the
+  # paper's length (eval.time_limit), and the table's metric counts steps over all of it.
+  time_limit: 500
+env:
+  batch_size: 256
+ppo:
+  total_frames: 1966080       # 120 batches of 16384 frames per original run (the paper: millions)
+  frames_per_batch: 16384
+  minibatch_size: 4096
+  epochs: 4
+eval:
+  episodes: 100
+  batch_size: 100             # one batch of simulations for all test episodes
+  time_limit: 2000            # test episode length (the paper's HCL kept the ball 1745 steps)
+  video_steps: 250
+hydra:
+  launcher:
+    n_jobs: 1                 # in order, one at a time: each transfer row needs its original's module
+  sweep:
+    dir: multirun/basket_ball_table5
+    subdir: ${row.name}_seed${env.seed}
+  sweeper:
+    params:
+      +row: basket_ball/hcl_original,basket_ball/hcl_kuka_0,basket_ball/hcl_kuka_30,basket_ball/ppo_original,basket_ball/ppo_kuka_0,basket_ball/ppo_kuka_100
+      env.seed: 0,1,2

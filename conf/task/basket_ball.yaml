@@ -1,0 +1,18 @@
+# Basket-Ball (unn_rl.envs.tasks.basket_ball.BasketBall, paper 3.7, Fig. 4g): two hands on a
+# holonomic mobile base catch a thrown ball and keep it up. Every key but `name` is one of its
+# arguments. Limbs: left and right (arms, or robot=hcl_mounted), and the base itself (`base`).
+name: basket_ball
+time_limit: 500               # policy steps (10 s at 50 Hz)
+# Eq. 14: alpha + exp(-|v_ball|) per step while the ball is above drop_height.
+reward_weights: {alive: 0.1, ball_still: 1.0}   # alpha, 1
+base: mobile_base
+ball_radius: 0.12             # m
+ball_mass: 0.3                # kg
+drop_height: 0.6              # m: the episode ends below it; the `kept` metric counts steps above (Table 5)
+throw_from: [1.2, 0.0, 1.0]   # m, world frame (the base starts at the origin, facing +x)
+throw_spread: 0.3             # m, random lateral shift of the start
+catch_point: [0.3, 0.0, 1.1] # m, centre of the region the ball is thrown through
+catch_spread: [0.2, 0.3]      # m, random shift of the catch point along x and y
+flight_time: [0.8, 1.1]       # s, to reach the catch point
+ready: {left: [0.3, 0.12, 0.95], right: [0.3, -0.12, 0.95]}  # m, palms' start, chassis frame
+hand_size: [0.07, 0.07, 0.04] # m, half-sizes of each palm box

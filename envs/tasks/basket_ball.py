@@ -1,0 +1,217 @@
+"""Basket-Ball (paper 3.7, Fig. 4g): two arms on a holonomic mobile base catch a thrown ball and hold it.
+
+Limbs: ``left`` and ``right``, arms or HCL virtual hands (``hcl_mounted``: a free-floating
+effector cannot ride on a body), on the base's ``left_mount`` and ``right_mount``, and ``base``,
+the mobile base itself (``conf/robot/mobile_base.yaml``, chosen by the task's ``base`` argument,
+not by ``robot``). The base is a limb like the others: its input module reports the chassis's
+effector state and the task module gives it a command, of which the base realises the forward
+and lateral velocity (the paper's "in addition to the usual output, the UNN also returns the
+forward and lateral velocity for the mobile base"); its output module is the analytic one. The
+hands' effector states are in the chassis's frame (the frame of the body they are mounted on),
+so the virtual hands and every arm report the same numbers for the same hand placement.
+
+Each hand holds a flat palm (a box), level at the start where the arm can reach its ``ready``
+point (chassis frame) so: arms start at the joint positions solved for it, the virtual hands are
+attached there.
+
+Catching: the ball sticks to the palms once both touch it at the same step (a
+:class:`~unn_rl.envs.grasp.WeldGrasp` with rule ``"all"``, the dual-arm suction prototype's rule,
+``reference/original_implementation_facts.md`` 3.3). The authors' hands were kinematic transforms
+that nothing could push; with velocity-servoed arms a ball only resting on two palms rolls off
+at the slightest tilt, so holding is what the catch rule gives and catching, getting both palms
+to the ball, is what the policy learns.
+
+An episode throws the ball from ``throw_from`` (plus a random lateral shift) so that it passes
+through a random catch point near ``catch_point`` after a random flight time; the robot has to
+drive under it and keep it on its palms. Task observation (6-D): the ball's position and
+velocity, world frame. Reward (Eq. 14) as two terms: ``alive`` (1 per step, weight alpha) and
+``ball_still`` (``exp(-|v_ball|)``). The episode terminates when the ball falls below
+``drop_height``; that step's reward is zero. Metric ``kept``: 1 per step with the ball above
+``drop_height`` (Table 5).
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import mujoco
+import numpy as np
+import torch
+
+from unn_rl.envs.arena import attach_robot, make_arena_spec
+from unn_rl.envs.grasp import WeldGrasp
+from unn_rl.envs.ik import solve_ready_pose
+from unn_rl.envs.limb import EffectorPose
+from unn_rl.envs.physics import BatchedPhysics
+from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
+from unn_rl.envs.robot_config import RobotConfig, load_robot_config
+from unn_rl.envs.tasks.base import Task, TaskInterfaceError
+
+HANDS = ("left", "right")
+BASE = "base"
+BALL = "ball"
+PALM = "gripper"  # the tool geom each hand holds
+
+
+def _pair(values: Sequence[float], name: str) -> tuple[float, float]:
+    low, high = (float(v) for v in values)
+    if not 0 < low <= high:
+        raise ValueError(f"{name} needs 0 < low <= high, got {list(values)}")
+    return low, high
+
+
+class BasketBall(Task):
+    """Catch a thrown ball with two hands on a mobile base and keep it up.
+
+    Args:
+        robots: ``{"left": config, "right": config}``, arms or mounted HCL virtual hands.
+        reward_weights: weights of ``alive`` (the paper's alpha) and ``ball_still``.
+        time_limit: episode length in policy steps.
+        base: the mobile base's robot config name; it needs mounts ``left_mount`` and ``right_mount``.
+        ball_radius: m.
+        ball_mass: kg.
+        drop_height: the episode ends when the ball's centre falls below this height (m).
+        throw_from: where the ball starts (m, world frame; the base starts at the origin).
+        throw_spread: largest random lateral shift of the start (m).
+        catch_point: the centre of the region the ball is thrown through (m).
+        catch_spread: largest random shift of the catch point along x and y (m).
+        flight_time: range of the time the ball takes to reach the catch point (s).
+        ready: hand name to its palm's start position in the chassis frame (m); an arm starts
+            with the palm level there when it can (see :func:`~unn_rl.envs.ik.solve_ready_pose`).
+        hand_size: half-sizes of each palm box (m); thicker than the radius of an arm's last link,
+            so the palm, not the link, meets the ball.
+    """
+
+    name = "basket_ball"
+    limb_kinds = {"left": ("arm", "virtual"), "right": ("arm", "virtual"), BASE: ("mobile_base",)}
+    default_limbs = HANDS
+    task_obs_dim = 6
+    reward_term_names = ("alive", "ball_still")
+    metric_names = ("kept",)
+    camera_body = f"{BASE}/chassis"
+
+    def __init__(
+        self,
+        robots: Mapping[str, RobotConfig],
+        reward_weights: Mapping[str, float] | None = None,
+        time_limit: int = 500,
+        base: str = "mobile_base",
+        ball_radius: float = 0.12,
+        ball_mass: float = 0.3,
+        drop_height: float = 0.6,
+        throw_from: Sequence[float] = (1.2, 0.0, 1.0),
+        throw_spread: float = 0.3,
+        catch_point: Sequence[float] = (0.3, 0.0, 1.1),
+        catch_spread: Sequence[float] = (0.2, 0.3),
+        flight_time: Sequence[float] = (0.8, 1.1),
+        ready: Mapping[str, Sequence[float]] | None = None,
+        hand_size: Sequence[float] = (0.07, 0.07, 0.04),
+    ):
+        hands = {}
+        for limb, config in robots.items():
+            if config.kind == "virtual" and any(j.type == "free" for j in config.joints):
+                raise TaskInterfaceError(
+                    f"task {self.name!r}: robot {config.name!r} on limb {limb!r} floats free and cannot ride on the "
+                    f"base; use a mounted virtual effector (robot hcl_mounted, or mode.robot=hcl_mounted)")
+            hands[limb] = config.with_tool(PALM, tuple(float(x) for x in hand_size))
+        super().__init__({**hands, BASE: load_robot_config(base)}, reward_weights or {"alive": 0.1, "ball_still": 1.0},
+                         time_limit)
+        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0:
+            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0; got {ball_radius}, "
+                             f"{ball_mass}, {throw_spread}")
+        self.ball_radius, self.ball_mass, self.drop_height = float(ball_radius), float(ball_mass), float(drop_height)
+        self.throw_from = np.asarray(throw_from, dtype=np.float64)
+        self.catch_point = np.asarray(catch_point, dtype=np.float64)
+        self.catch_spread = np.asarray(catch_spread, dtype=np.float64)
+        for name, value, size in (("throw_from", self.throw_from, 3), ("catch_point", self.catch_point, 3),
+                                  ("catch_spread", self.catch_spread, 2)):
+            if value.shape != (size,):
+                raise ValueError(f"{name} needs {size} values, got {value.tolist()}")
+        self.throw_spread = float(throw_spread)
+        self.flight_time = _pair(flight_time, "flight_time")
+        ready = dict(ready or {"left": (0.3, 0.12, 0.95), "right": (0.3, -0.12, 0.95)})
+        if set(ready) != set(HANDS):
+            raise ValueError(f"ready must give a position for each hand {list(HANDS)}, got {sorted(ready)}")
+        self.ready = {limb: np.asarray(pos, dtype=np.float64) for limb, pos in ready.items()}
+
+    def build_arena(self):
+        arena = make_arena_spec(name=self.name)
+        base = attach_robot(arena, self.robots[BASE], f"{BASE}/")
+        robots = {}
+        for limb in HANDS:
+            config, mount = self.robots[limb], f"{BASE}/{limb}_mount"
+            # A virtual hand is attached at its ready point; an arm stands on the mount.
+            offset = self.ready[limb] - self._mount_position(limb) if config.kind == "virtual" else np.zeros(3)
+            robots[limb] = attach_robot(arena, config, f"{limb}/", pos=tuple(offset), mount=mount)
+        robots[BASE] = base
+        ball = arena.worldbody.add_body(name=BALL, pos=self.throw_from.tolist())
+        ball.add_freejoint(name=BALL)
+        ball.add_geom(name=BALL, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[self.ball_radius, 0, 0], mass=self.ball_mass,
+                      rgba=[0.9, 0.45, 0.1, 1], contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
+                      friction=[1.0, 0.01, 0.001])
+        self.grasp = WeldGrasp([robots[limb].name(PALM) for limb in HANDS], BALL, rule="all")
+        self.grasp.add_to(arena)
+        return arena, robots
+
+    def _mount_position(self, limb: str) -> np.ndarray:
+        mounts = {mount.name: mount.pos for mount in self.robots[BASE].mounts}
+        if f"{limb}_mount" not in mounts:
+            raise TaskInterfaceError(f"task {self.name!r}: base {self.robots[BASE].name!r} has no mount "
+                                     f"'{limb}_mount'; its mounts are {sorted(mounts)}")
+        return np.asarray(mounts[f"{limb}_mount"], dtype=np.float64)
+
+    def bind(self, model, limbs, batch_size):
+        super().bind(model, limbs, batch_size)
+        joint = model.joint(BALL)
+        self._ball_qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
+        self._ball_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
+        self._gravity = np.asarray(model.opt.gravity, dtype=np.float64)
+        self.grasp.bind(model, batch_size)
+        self._start_qpos = []
+        for limb in limbs:
+            if limb.is_virtual or limb.is_base:
+                self._start_qpos.append(np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64))
+                continue
+            chain = EffectorPose(limb).chain
+            try:
+                self._start_qpos.append(solve_ready_pose(model, chain, self.ready[limb.name], orientation_weight=1.0))
+            except ValueError as exc:
+                raise ValueError(f"ready point of limb {limb.name!r} (robot {limb.robot.config.name!r}): {exc}") from None
+
+    def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
+        qpos, qvel = physics.qpos[ids], np.zeros((len(ids), physics.model.nv))
+        for limb, start in zip(self.limbs, self._start_qpos):
+            qpos[:, limb.qpos_indices] = start
+        for row, rng in enumerate(rngs):
+            start = self.throw_from + [0.0, rng.uniform(-self.throw_spread, self.throw_spread), 0.0]
+            catch = self.catch_point + [*rng.uniform(-self.catch_spread, self.catch_spread), 0.0]
+            time = rng.uniform(*self.flight_time)
+            qpos[row, self._ball_qpos] = [*start, 1.0, 0.0, 0.0, 0.0]
+            # The ballistic velocity that reaches the catch point after `time` seconds.
+            qvel[row, self._ball_qvel.start : self._ball_qvel.start + 3] = (catch - start) / time - 0.5 * self._gravity * time
+        physics.reset(ids, qpos=qpos, qvel=qvel)
+        self.grasp.reset(ids)
+
+    def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
+        self.grasp.update(physics, sensordata)
+
+    def ball_state(self, physics: BatchedPhysics) -> tuple[torch.Tensor, torch.Tensor]:
+        """The ball's position and linear velocity (batch, 3 each), world frame."""
+        return (torch.from_numpy(physics.qpos[:, self._ball_qpos][:, :3]),
+                torch.from_numpy(physics.qvel[:, self._ball_qvel][:, :3]))
+
+    def _up(self, physics: BatchedPhysics) -> np.ndarray:
+        return physics.qpos[:, self._ball_qpos.start + 2] >= self.drop_height
+
+    def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
+        return torch.cat(self.ball_state(physics), dim=1)
+
+    def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
+        _, velocity = self.ball_state(physics)
+        up = torch.from_numpy(self._up(physics)).to(torch.float64)
+        return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1))}
+
+    def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
+        return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
+
+    def terminated(self, physics: BatchedPhysics) -> np.ndarray:
+        return ~self._up(physics)
