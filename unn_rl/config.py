@@ -64,6 +64,10 @@ class PPOConfig:
             cores). frames_per_batch must then be a multiple of n x env.batch_size.
         init_log_std: the log standard deviation the trained networks start from (their
             exploration noise); None keeps each network's own (-0.5 when fresh).
+        reward_scale: rewards are multiplied by this before the advantages are computed, so
+            the critic learns returns of order one when a task's are in the hundreds (its
+            gradient would otherwise dominate the shared gradient-norm clip); the logged
+            returns stay in the task's units.
     """
 
     total_frames: int = 1_000_000
@@ -83,12 +87,13 @@ class PPOConfig:
     checkpoint_every: int = 10
     collector_workers: int = 0
     init_log_std: float | None = None
+    reward_scale: float = 1.0
 
     def __post_init__(self):
         check_at_least_one(self, ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"))
         check_field(self.minibatch_size <= self.frames_per_batch, "minibatch_size",
                     f"{self.minibatch_size} is larger than frames_per_batch {self.frames_per_batch}")
-        for name in ("lr", "clip_epsilon", "max_grad_norm"):
+        for name in ("lr", "clip_epsilon", "max_grad_norm", "reward_scale"):
             check_field(getattr(self, name) > 0, name, f"must be > 0, got {getattr(self, name)}")
         for name in ("gamma", "lmbda"):
             check_field(0 <= getattr(self, name) <= 1, name, f"must be in [0, 1], got {getattr(self, name)}")

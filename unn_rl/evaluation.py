@@ -1,6 +1,7 @@
 """Evaluation: a policy's task metrics over N episodes, deterministic actions."""
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -20,10 +21,12 @@ def mean_or_nan(values: Sequence[float]) -> float:
 
 def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names: Sequence[str] | None = None
              ) -> dict[str, Any]:
-    """Runs ``policy`` deterministically until ``episodes`` episodes have ended across the batch.
+    """Runs ``policy`` deterministically for ``episodes`` episodes spread evenly over the batch.
 
-    Episodes ending on the same step are taken in simulation order; any beyond ``episodes`` are
-    dropped.
+    Each simulation contributes its first ``ceil(episodes / batch)`` episodes, taken round by round
+    (every simulation's first, then every one's second...) in simulation order up to
+    ``episodes``. Taking the first episodes to end instead would favour short ones: a simulation
+    that fails fast would end several before one that succeeds ends its first.
 
     Args:
         env: the batched env (reset here).
@@ -38,12 +41,13 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
     """
     names = list(metric_names) if metric_names is not None else list(env.observation_spec[INFO].keys())
     n = env.batch_size[0]
+    rounds = math.ceil(episodes / n)
     ret, length = torch.zeros(n), torch.zeros(n, dtype=torch.long)
     sums = {name: torch.zeros(n) for name in names}
-    out = {"return": [], "length": [], "sum": {name: [] for name in names}, "final": {name: [] for name in names}}
+    finished: list[list[dict]] = [[] for _ in range(n)]  # each simulation's episodes, in order
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = env.reset()
-        while len(out["return"]) < episodes:
+        while min(len(f) for f in finished) < rounds:
             td, root = env.step_and_maybe_reset(policy(td))
             nxt = td["next"]
             ret += nxt["reward"].reshape(n)
@@ -51,17 +55,20 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
             for name in names:
                 sums[name] += nxt[INFO, name].reshape(n)
             done = nxt[keys.DONE].reshape(n)
-            for i in done.nonzero().flatten().tolist()[: episodes - len(out["return"])]:
-                out["return"].append(ret[i].item())
-                out["length"].append(int(length[i]))
-                for name in names:
-                    out["sum"][name].append(sums[name][i].item())
-                    out["final"][name].append(nxt[INFO, name][i].item())
+            for i in done.nonzero().flatten().tolist():
+                if len(finished[i]) < rounds:
+                    finished[i].append({"return": ret[i].item(), "length": int(length[i]),
+                                        "sum": {name: sums[name][i].item() for name in names},
+                                        "final": {name: nxt[INFO, name][i].item() for name in names}})
             ret[done], length[done] = 0.0, 0
             for name in names:
                 sums[name][done] = 0.0
             td = root
+    taken = [finished[i][r] for r in range(rounds) for i in range(n)][:episodes]
+    out = {"return": [e["return"] for e in taken], "length": [e["length"] for e in taken],
+           "sum": {name: [e["sum"][name] for e in taken] for name in names},
+           "final": {name: [e["final"][name] for e in taken] for name in names}}
     mean = {"return": mean_or_nan(out["return"]), "length": mean_or_nan(out["length"])}
     for kind in ("sum", "final"):
         mean.update({f"{kind}/{name}": mean_or_nan(values) for name, values in out[kind].items()})
-    return {"episodes": len(out["return"]), **out, "mean": mean}
+    return {"episodes": len(taken), **out, "mean": mean}

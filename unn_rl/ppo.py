@@ -256,6 +256,9 @@ def train(
             if batch_transform is not None:
                 data = batch_transform(data)
             returns, lengths = episodes.update(data)
+            if cfg.reward_scale != 1.0:
+                # After the episode figures, which stay in the env's units.
+                data.set(keys.REWARD, data.get(keys.REWARD) * cfg.reward_scale)
             lr = cfg.lr * (1.0 - frames / cfg.total_frames) if cfg.anneal_lr else cfg.lr
             for group in optimizer.param_groups:
                 group["lr"] = lr

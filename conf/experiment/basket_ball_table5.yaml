@@ -20,6 +20,11 @@ ppo:
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
+  # Returns reach the hundreds once the ball is caught: scaled critic targets keep the critic's
+  # gradient from taking the whole shared gradient-norm clip; less starting noise keeps the two
+  # hands where the policy puts them.
+  reward_scale: 0.1
+  init_log_std: -1.0
 eval:
   episodes: 100
   batch_size: 100             # one batch of simulations for all test episodes

@@ -3,8 +3,10 @@
 # arguments. Limbs: left and right (arms, or robot=hcl_mounted), and the base itself (`base`).
 name: basket_ball
 time_limit: 500               # policy steps (10 s at 50 Hz)
-# Eq. 14: alpha + exp(-|v_ball|) per step while the ball is above drop_height.
-reward_weights: {alive: 0.1, ball_still: 1.0}   # alpha, 1
+# Eq. 14, alpha + exp(-|v_ball|), per step while the ball is above drop_height, and a bounded
+# version of the authors' code's ball-to-body nearness term (approach: 0 gives Eq. 14 alone).
+reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.5}   # alpha, 1, approach
+approach_scale: 0.3           # m, length scale of the approach term
 base: mobile_base
 ball_radius: 0.12             # m
 ball_mass: 0.3                # kg
@@ -16,3 +18,4 @@ catch_spread: [0.2, 0.3]      # m, random shift of the catch point along x and y
 flight_time: [0.8, 1.1]       # s, to reach the catch point
 ready: {left: [0.3, 0.12, 0.95], right: [0.3, -0.12, 0.95]}  # m, palms' start, chassis frame
 hand_size: [0.07, 0.07, 0.04] # m, half-sizes of each palm box
+catch_rule: each              # the ball sticks to a palm it touches; all: only once both palms touch it

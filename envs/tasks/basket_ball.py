@@ -14,19 +14,26 @@ Each hand holds a flat palm (a box), level at the start where the arm can reach 
 point (chassis frame) so: arms start at the joint positions solved for it, the virtual hands are
 attached there.
 
-Catching: the ball sticks to the palms once both touch it at the same step (a
-:class:`~unn_rl.envs.grasp.WeldGrasp` with rule ``"all"``, the dual-arm suction prototype's rule,
-``reference/original_implementation_facts.md`` 3.3). The authors' hands were kinematic transforms
-that nothing could push; with velocity-servoed arms a ball only resting on two palms rolls off
-at the slightest tilt, so holding is what the catch rule gives and catching, getting both palms
-to the ball, is what the policy learns.
+Catching: the ball sticks to a palm once it touches it (a :class:`~unn_rl.envs.grasp.WeldGrasp`,
+rule ``catch_rule``: ``"each"``, or ``"all"`` for both palms at the same step, the dual-arm
+suction prototype's rule, ``reference/original_implementation_facts.md`` 3.3). The authors'
+hands were kinematic transforms that nothing could push; with velocity-servoed arms a ball only
+resting on two palms rolls off at the slightest tilt, so holding is what the catch rule gives and
+catching, getting a palm to the ball in time, is what the policy learns. With ``"all"`` PPO made
+no progress here in 2M frames (the HCL's episodes stayed at about 60 steps): the two hands must
+meet the ball together, and exploration noise drifts them apart.
 
 An episode throws the ball from ``throw_from`` (plus a random lateral shift) so that it passes
 through a random catch point near ``catch_point`` after a random flight time; the robot has to
 drive under it and keep it on its palms. Task observation (6-D): the ball's position and
-velocity, world frame. Reward (Eq. 14) as two terms: ``alive`` (1 per step, weight alpha) and
-``ball_still`` (``exp(-|v_ball|)``). The episode terminates when the ball falls below
-``drop_height``; that step's reward is zero. Metric ``kept``: 1 per step with the ball above
+velocity, world frame. Reward: Eq. 14 as two terms, ``alive`` (1 per step, weight alpha) and
+``ball_still`` (``exp(-|v_ball|)``), and a third, ``approach`` = ``exp(-(d / approach_scale)^2)``
+with ``d`` the distance from the ball to where a caught ball sits (above the palms' midpoint).
+The authors' code rewarded the ball's nearness to the body, unbounded (``0.1 + 1 / (0.5 d^2)``,
+``reference/original_implementation_facts.md`` 3.5 and bug 3); this is a bounded version, its
+weight in config (0 gives Eq. 14 alone). It only acts in the last moments of a throw and after a
+catch, and tells a policy where the ball must come down. The episode terminates when the ball
+falls below ``drop_height``; that step's reward is zero. Metric ``kept``: 1 per step with the ball above
 ``drop_height`` (Table 5).
 """
 from __future__ import annotations
@@ -64,7 +71,7 @@ class BasketBall(Task):
 
     Args:
         robots: ``{"left": config, "right": config}``, arms or mounted HCL virtual hands.
-        reward_weights: weights of ``alive`` (the paper's alpha) and ``ball_still``.
+        reward_weights: weights of ``alive`` (the paper's alpha), ``ball_still`` and ``approach``.
         time_limit: episode length in policy steps.
         base: the mobile base's robot config name; it needs mounts ``left_mount`` and ``right_mount``.
         ball_radius: m.
@@ -79,13 +86,15 @@ class BasketBall(Task):
             with the palm level there when it can (see :func:`~unn_rl.envs.ik.solve_ready_pose`).
         hand_size: half-sizes of each palm box (m); thicker than the radius of an arm's last link,
             so the palm, not the link, meets the ball.
+        approach_scale: length scale of the ``approach`` term (m).
+        catch_rule: ``"all"``: the ball sticks once both palms touch it; ``"each"``: once one does.
     """
 
     name = "basket_ball"
     limb_kinds = {"left": ("arm", "virtual"), "right": ("arm", "virtual"), BASE: ("mobile_base",)}
     default_limbs = HANDS
     task_obs_dim = 6
-    reward_term_names = ("alive", "ball_still")
+    reward_term_names = ("alive", "ball_still", "approach")
     metric_names = ("kept",)
     camera_body = f"{BASE}/chassis"
 
@@ -105,6 +114,8 @@ class BasketBall(Task):
         flight_time: Sequence[float] = (0.8, 1.1),
         ready: Mapping[str, Sequence[float]] | None = None,
         hand_size: Sequence[float] = (0.07, 0.07, 0.04),
+        approach_scale: float = 0.3,
+        catch_rule: str = "each",
     ):
         hands = {}
         for limb, config in robots.items():
@@ -113,11 +124,14 @@ class BasketBall(Task):
                     f"task {self.name!r}: robot {config.name!r} on limb {limb!r} floats free and cannot ride on the "
                     f"base; use a mounted virtual effector (robot hcl_mounted, or mode.robot=hcl_mounted)")
             hands[limb] = config.with_tool(PALM, tuple(float(x) for x in hand_size))
-        super().__init__({**hands, BASE: load_robot_config(base)}, reward_weights or {"alive": 0.1, "ball_still": 1.0},
+        super().__init__({**hands, BASE: load_robot_config(base)}, reward_weights or {"alive": 0.1, "ball_still": 1.0, "approach": 0.5},
                          time_limit)
-        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0:
-            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0; got {ball_radius}, "
-                             f"{ball_mass}, {throw_spread}")
+        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or approach_scale <= 0:
+            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0, approach_scale > 0; got "
+                             f"{ball_radius}, {ball_mass}, {throw_spread}, {approach_scale}")
+        self.approach_scale, self.catch_rule = float(approach_scale), catch_rule
+        # Where a caught ball sits, above the palms' midpoint.
+        self._seat = torch.tensor([0.0, 0.0, float(hand_size[2]) + float(ball_radius)], dtype=torch.float64)
         self.ball_radius, self.ball_mass, self.drop_height = float(ball_radius), float(ball_mass), float(drop_height)
         self.throw_from = np.asarray(throw_from, dtype=np.float64)
         self.catch_point = np.asarray(catch_point, dtype=np.float64)
@@ -148,7 +162,7 @@ class BasketBall(Task):
         ball.add_geom(name=BALL, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[self.ball_radius, 0, 0], mass=self.ball_mass,
                       rgba=[0.9, 0.45, 0.1, 1], contype=WORLD_CONTYPE, conaffinity=WORLD_CONAFFINITY,
                       friction=[1.0, 0.01, 0.001])
-        self.grasp = WeldGrasp([robots[limb].name(PALM) for limb in HANDS], BALL, rule="all")
+        self.grasp = WeldGrasp([robots[limb].name(PALM) for limb in HANDS], BALL, rule=self.catch_rule)
         self.grasp.add_to(arena)
         return arena, robots
 
@@ -166,14 +180,14 @@ class BasketBall(Task):
         self._ball_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
         self._gravity = np.asarray(model.opt.gravity, dtype=np.float64)
         self.grasp.bind(model, batch_size)
+        self._poses = [EffectorPose(limb) for limb in limbs]
         self._start_qpos = []
-        for limb in limbs:
+        for limb, pose in zip(limbs, self._poses):
             if limb.is_virtual or limb.is_base:
                 self._start_qpos.append(np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64))
                 continue
-            chain = EffectorPose(limb).chain
             try:
-                self._start_qpos.append(solve_ready_pose(model, chain, self.ready[limb.name], orientation_weight=1.0))
+                self._start_qpos.append(solve_ready_pose(model, pose.chain, self.ready[limb.name], orientation_weight=1.0))
             except ValueError as exc:
                 raise ValueError(f"ready point of limb {limb.name!r} (robot {limb.robot.config.name!r}): {exc}") from None
 
@@ -199,6 +213,12 @@ class BasketBall(Task):
         return (torch.from_numpy(physics.qpos[:, self._ball_qpos][:, :3]),
                 torch.from_numpy(physics.qvel[:, self._ball_qvel][:, :3]))
 
+    def seat(self, physics: BatchedPhysics) -> torch.Tensor:
+        """Where a caught ball sits (batch, 3), world frame: above the palms' midpoint."""
+        (left, _), (right, _), (base, base_rot) = (pose(physics) for pose in self._poses)
+        midpoint = base + (base_rot @ ((left + right) / 2)[..., None])[..., 0]
+        return midpoint + self._seat
+
     def _up(self, physics: BatchedPhysics) -> np.ndarray:
         return physics.qpos[:, self._ball_qpos.start + 2] >= self.drop_height
 
@@ -206,9 +226,11 @@ class BasketBall(Task):
         return torch.cat(self.ball_state(physics), dim=1)
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
-        _, velocity = self.ball_state(physics)
         up = torch.from_numpy(self._up(physics)).to(torch.float64)
-        return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1))}
+        ball, velocity = self.ball_state(physics)
+        distance = (ball - self.seat(physics)).norm(dim=-1)
+        return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1)),
+                "approach": up * torch.exp(-((distance / self.approach_scale) ** 2))}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
