@@ -70,12 +70,13 @@ def _scripted_catch(env, steps):
     return kept, task.grasp.held.copy()
 
 
-@pytest.mark.parametrize("hand", ["kuka", "generic3", "hcl_mounted"])
-def test_scripted_catch_keeps_the_ball_up(hand):
-    env = _env(hand, hand, batch_size=8, time_limit=150)
+@pytest.mark.parametrize("hand, rule", [("kuka", "each"), ("generic3", "each"), ("hcl_mounted", "each"),
+                                        ("kuka", "all"), ("hcl_mounted", "all")])
+def test_scripted_catch_keeps_the_ball_up(hand, rule):
+    env = _env(hand, hand, batch_size=8, time_limit=150, catch_rule=rule)
     kept, held = _scripted_catch(env, 150)
     np.testing.assert_array_equal(kept, 150)
-    assert held.all()
+    assert held.all() if rule == "all" else held.any(axis=1).all()
     env.close()
 
 
