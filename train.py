@@ -11,7 +11,9 @@ A run folder gets ``checkpoint.pt``, ``progress.csv``, ``learning_curve.png``, `
 (and ``eval_zero_shot.json`` for transfers), ``rollout.gif`` (a deterministic rollout), ``wandb/``, the modules it trained under
 ``modules/`` and ``run_info.json`` (commit, command, wall time). See :mod:`unn_rl.modes` for what
 each mode trains. A run folder whose ``run_info.json`` says it finished is skipped (with
-``resume=true``), so a re-launched multirun only runs the jobs that did not finish.
+``resume=true``), so a re-launched multirun only runs the jobs that did not finish;
+``reevaluate=true`` evaluates finished runs again from their final checkpoints, training nothing
+(``python train.py -m experiment=tennis_table1 reevaluate=true``), and notes it in ``run_info.json``.
 """
 from __future__ import annotations
 
@@ -76,9 +78,13 @@ def _now() -> str:
 def main(cfg: DictConfig) -> None:
     """Trains, evaluates and stores one run; see the module docstring."""
     info_path = os.path.join(cfg.run_dir, "run_info.json")
-    if cfg.resume and os.path.isfile(info_path) and "finished" in json.load(open(info_path)):
-        log.info("%s finished already; skipped (resume=false runs it again)", cfg.run_dir)
+    finished = os.path.isfile(info_path) and "finished" in json.load(open(info_path))
+    if cfg.resume and finished and not cfg.reevaluate:
+        log.info("%s finished already; skipped (resume=false runs it again, reevaluate=true evaluates it again)",
+                 cfg.run_dir)
         return
+    if cfg.reevaluate and not finished:
+        raise SystemExit(f"error: reevaluate=true: {cfg.run_dir} has not finished; run it without reevaluate first")
     started, clock = _now(), time.perf_counter()
     try:
         settings = check_config(cfg)
@@ -134,6 +140,8 @@ def main(cfg: DictConfig) -> None:
         log.info("stored %s", path)
     info = {"commit": _commit(), "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]], "started": started,
             "finished": _now(), "wall_s": round(time.perf_counter() - clock, 1), "frames": result["frames"]}
+    if cfg.reevaluate:  # the training's record stays; the new evaluation is noted beside it
+        info = {**json.load(open(info_path)), "reevaluated": info}
     with open(info_path, "w") as f:
         json.dump(info, f, indent=1)
     log.info("results in %s", os.path.abspath(run_dir))

@@ -45,6 +45,7 @@ eval:                         # deterministic policy, after training
 
 torch_threads: 1
 resume: true                  # continue from run_dir/checkpoint.pt when there is one
+reevaluate: false             # evaluate a finished run again from its final checkpoint, training nothing
 run_dir: ${hydra:runtime.output_dir}
 
 hydra:

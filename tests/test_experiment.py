@@ -67,6 +67,21 @@ def test_relaunch_skips_finished_jobs(multirun):
     assert after == before
 
 
+def test_reevaluate_evaluates_finished_jobs_again_and_trains_nothing(multirun):
+    sweep, command = multirun
+    jobs = ["unn_original_seed0", "unn_bb_0_seed0"]
+    progress = (sweep / jobs[0] / "progress.csv").read_text()
+    result = subprocess.run([*command[:-2], "env.seed=0", "+row=tennis/unn_original,tennis/unn_bb_0",
+                             command[-1], "reevaluate=true"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-3000:]
+    for job in jobs:
+        info = json.loads((sweep / job / "run_info.json").read_text())
+        assert info["frames"] == info["reevaluated"]["frames"] == (128 if job.startswith("unn_original") else 0)
+        assert "reevaluate=true" not in info["command"]  # the training's record is kept
+        assert "reevaluate=true" in info["reevaluated"]["command"]
+    assert (sweep / jobs[0] / "progress.csv").read_text() == progress  # no batch trained
+
+
 def test_report_refuses_a_folder_without_jobs(tmp_path):
     with pytest.raises(ReportError, match="no job folders"):
         load_rows(str(tmp_path))

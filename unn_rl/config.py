@@ -214,11 +214,21 @@ class EvalConfig:
 
 @dataclasses.dataclass
 class RunConfig:
-    """The top-level scalars."""
+    """The top-level scalars.
+
+    Attributes:
+        torch_threads: torch's intra-op threads.
+        resume: continue from ``run_dir/checkpoint.pt`` when there is one; a finished run is skipped.
+        run_dir: the run folder.
+        reevaluate: run a finished run's evaluation again from its final checkpoint, training
+            nothing (after the evaluator or the metrics changed).
+    """
 
     torch_threads: int = 1
     resume: bool = True
     run_dir: str = "outputs/run"
+    reevaluate: bool = False
 
     def __post_init__(self):
         check_field(self.torch_threads >= 1, "torch_threads", f"must be >= 1, got {self.torch_threads}")
+        check_field(self.resume or not self.reevaluate, "reevaluate", "needs resume=true: it reads the final checkpoint")
