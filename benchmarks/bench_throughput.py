@@ -3,8 +3,9 @@
 Prints frames/s of: raw MuJoCo stepping of the Tennis model (a plain ``mj_step`` loop over a
 batch, and ``mujoco.rollout``), our TorchRL env stepping with random actions, our end-to-end PPO
 training of the Tennis UNN (collection plus optimisation, the Table 1 PPO settings), and TorchRL's
-stock DMControlEnv-based PPO on ``reacher`` (the fixed baseline), with the ratios between them and
-the peak memory of each training run.
+stock DMControlEnv-based PPO on ``reacher`` (the fixed baseline) twice: as shipped (torch's
+default threads, as the issue's anchor ran it) and with one torch thread (our setting), with the
+ratios between them and the peak memory of each training run.
 
 Usage (from the repository root): ``python -m benchmarks.bench_throughput [--frames N]
 [--baseline-frames N] [--batch B]``.
@@ -88,9 +89,10 @@ def _peak_rss_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def _in_child(target, queue, *args):
+def _in_child(target, queue, threads, *args):
     # Each training run in its own process, so its peak memory is its own.
-    torch.set_num_threads(1)
+    if threads is not None:
+        torch.set_num_threads(threads)
     try:
         queue.put({**target(*args), "peak_rss_mib": _peak_rss_mib()})
     except BaseException as exc:  # the parent must not wait for a result that never comes
@@ -98,11 +100,17 @@ def _in_child(target, queue, *args):
         raise
 
 
-def run_isolated(target, *args) -> dict:
-    """Runs ``target(*args)`` in a fresh process; returns its result dict with its peak memory."""
+def run_isolated(target, *args, threads: int | None = 1) -> dict:
+    """Runs ``target(*args)`` in a fresh process; returns its result dict with its peak memory.
+
+    Args:
+        target: the benchmark function.
+        *args: its arguments.
+        threads: torch threads in that process; None leaves torch's default (one per core).
+    """
     ctx = mp.get_context("spawn")
     queue = ctx.Queue()
-    proc = ctx.Process(target=_in_child, args=(target, queue, *args))
+    proc = ctx.Process(target=_in_child, args=(target, queue, threads, *args))
     proc.start()
     result = queue.get()
     proc.join()
@@ -128,6 +136,8 @@ def main(argv: list[str] | None = None) -> None:
     results["env_frames"], results["env_physics"] = env_random(args.batch, args.steps)
     ours = run_isolated(tennis_unn_ppo, args.frames, args.batch)
     stock = run_isolated(stock_torchrl_ppo, args.baseline_frames)
+    # The recipe as shipped leaves torch's threads at their default, as the issue's anchor run did.
+    shipped = run_isolated(stock_torchrl_ppo, args.baseline_frames, threads=None)
     rows = [
         ("raw mj_step loop (physics steps/s)", results["mujoco_loop"], ""),
         ("raw mujoco.rollout, 2 threads (physics steps/s)", results["mujoco_rollout"], ""),
@@ -135,15 +145,19 @@ def main(argv: list[str] | None = None) -> None:
         ("our env, random actions (physics steps/s)", results["env_physics"],
          f"{results['env_physics'] / results['mujoco_rollout']:.0%} of raw rollout"),
         ("our PPO, Tennis UNN end to end (frames/s)", ours["frames_per_s"],
-         f"{ours['frames_per_s'] / stock['frames_per_s']:.1f}x stock TorchRL; peak {ours['peak_rss_mib']:.0f} MiB"),
-        ("stock TorchRL PPO, DMControl reacher (frames/s)", stock["frames_per_s"], f"peak {stock['peak_rss_mib']:.0f} MiB"),
+         f"{ours['frames_per_s'] / shipped['frames_per_s']:.1f}x stock TorchRL as shipped, "
+         f"{ours['frames_per_s'] / stock['frames_per_s']:.1f}x with 1 torch thread; peak {ours['peak_rss_mib']:.0f} MiB"),
+        ("stock TorchRL PPO, DMControl reacher, as shipped (frames/s)", shipped["frames_per_s"],
+         f"torch's default {os.cpu_count()} threads; peak {shipped['peak_rss_mib']:.0f} MiB"),
+        ("stock TorchRL PPO, DMControl reacher, 1 torch thread (frames/s)", stock["frames_per_s"],
+         f"peak {stock['peak_rss_mib']:.0f} MiB"),
     ]
     for name, value, note in rows:
         print(json.dumps({"measure": name, "value": round(value, 1), "note": note}))
     print("\n| measure | value | note |\n|---|---|---|")
     for name, value, note in rows:
         print(f"| {name} | {value:,.0f} | {note} |")
-    print(f"\nmachine: {os.cpu_count()} cores, torch threads 1, batch {args.batch}, "
+    print(f"\nmachine: {os.cpu_count()} cores, torch threads 1 (but the as-shipped stock run), batch {args.batch}, "
           f"our PPO {args.frames} frames, stock PPO {args.baseline_frames} frames")
 
 
