@@ -59,7 +59,7 @@ def _scripted_catch(env, steps):
         fall_time = ((velocity[:, 2] + disc.sqrt()) / gravity).clamp_min(0)
         landing = ball[:, :2] + velocity[:, :2] * fall_time[:, None]
         chassis = torch.from_numpy(env.physics.qpos[:, base.qpos_indices])
-        base_velocity = 5.0 * (landing - palm_centre[:2] - chassis) + velocity[:, :2] * (fall_time[:, None] < 0.1)
+        base_velocity = 10.0 * (landing - palm_centre[:2] - chassis) + velocity[:, :2] * (fall_time[:, None] < 0.1)
         td[keys.action(base.name)] = (base_velocity / base.action_scale[0]).clamp(-1, 1).float()
         for hand in (left, right):
             td[keys.action(hand.name)] = torch.zeros(env.batch_size[0], hand.action_dim)

@@ -10,12 +10,9 @@ links:
     offset: [0, 0, 0]
     radius: 0.03
     joints:
-      # Metres from where the task attaches it: a box within an arm's reach of the same mount,
-      # as the authors clamped their HCL hands' offsets from the body (facts 3.5); unbounded
-      # slides let a policy keep a ball "up" by flying off with it.
-      - {name: x, type: slide, axis: [1, 0, 0], range: [-0.35, 0.35]}
-      - {name: y, type: slide, axis: [0, 1, 0], range: [-0.35, 0.35]}
-      - {name: z, type: slide, axis: [0, 0, 1], range: [-0.4, 0.3]}
+      - {name: x, type: slide, axis: [1, 0, 0]}
+      - {name: y, type: slide, axis: [0, 1, 0]}
+      - {name: z, type: slide, axis: [0, 0, 1]}
       - {name: rot, type: ball}
 effector: {type: point, offset: [0, 0, 0]}
 actuation: {type: velocity, kv: 100, force_limit: 200, max_velocity: 2.5, gravity_compensation: true}

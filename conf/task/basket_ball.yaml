@@ -11,10 +11,11 @@ base: mobile_base
 ball_radius: 0.12             # m
 ball_mass: 0.3                # kg
 drop_height: 0.6              # m: the episode ends below it; the `kept` metric counts steps above (Table 5)
+hand_reach: 1.05              # m: the episode ends when a palm strays farther from its mount (virtual hands)
 throw_from: [1.2, 0.0, 1.0]   # m, world frame (the base starts at the origin, facing +x)
 throw_spread: 0.3             # m, random lateral shift of the start
 catch_point: [0.3, 0.0, 1.1] # m, centre of the region the ball is thrown through
-catch_spread: [0.2, 0.3]      # m, random shift of the catch point along x and y
+catch_spread: [0.5, 0.6]      # m, random shift of the catch point along x and y: the base must move
 flight_time: [0.8, 1.1]       # s, to reach the catch point
 ready: {left: [0.3, 0.12, 0.95], right: [0.3, -0.12, 0.95]}  # m, palms' start, chassis frame
 hand_size: [0.07, 0.07, 0.04] # m, half-sizes of each palm box

@@ -33,7 +33,12 @@ The authors' code rewarded the ball's nearness to the body, unbounded (``0.1 + 1
 ``reference/original_implementation_facts.md`` 3.5 and bug 3); this is a bounded version, its
 weight in config (0 gives Eq. 14 alone). It only acts in the last moments of a throw and after a
 catch, and tells a policy where the ball must come down. The episode terminates when the ball
-falls below ``drop_height``; that step's reward is zero. Metric ``kept``: 1 per step with the ball above
+falls below ``drop_height`` (that step earns nothing) and when a hand is farther than
+``hand_reach`` from its mount: no arm can be, and a virtual hand must stay within an arm's reach
+(one that may roam keeps the ball "up" by flying off with it). Joint limits on the virtual hands
+would bound them too, but trap them: a hand pushed against a limit moves the same whatever the
+command, so nothing brings the command back (PPO's HCL policies ended with their hands pinned
+there, away from the ball). Metric ``kept``: 1 per step with the ball above
 ``drop_height`` (Table 5).
 """
 from __future__ import annotations
@@ -88,6 +93,7 @@ class BasketBall(Task):
             so the palm, not the link, meets the ball.
         approach_scale: length scale of the ``approach`` term (m).
         catch_rule: ``"all"``: the ball sticks once both palms touch it; ``"each"``: once one does.
+        hand_reach: the episode ends when a palm is farther than this from its mount (m).
     """
 
     name = "basket_ball"
@@ -110,12 +116,13 @@ class BasketBall(Task):
         throw_from: Sequence[float] = (1.2, 0.0, 1.0),
         throw_spread: float = 0.3,
         catch_point: Sequence[float] = (0.3, 0.0, 1.1),
-        catch_spread: Sequence[float] = (0.2, 0.3),
+        catch_spread: Sequence[float] = (0.5, 0.6),
         flight_time: Sequence[float] = (0.8, 1.1),
         ready: Mapping[str, Sequence[float]] | None = None,
         hand_size: Sequence[float] = (0.07, 0.07, 0.04),
         approach_scale: float = 0.3,
         catch_rule: str = "each",
+        hand_reach: float = 1.05,
     ):
         hands = {}
         for limb, config in robots.items():
@@ -129,7 +136,7 @@ class BasketBall(Task):
         if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or approach_scale <= 0:
             raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0, approach_scale > 0; got "
                              f"{ball_radius}, {ball_mass}, {throw_spread}, {approach_scale}")
-        self.approach_scale, self.catch_rule = float(approach_scale), catch_rule
+        self.approach_scale, self.catch_rule, self.hand_reach = float(approach_scale), catch_rule, float(hand_reach)
         # Where a caught ball sits, above the palms' midpoint.
         self._seat = torch.tensor([0.0, 0.0, float(hand_size[2]) + float(ball_radius)], dtype=torch.float64)
         self.ball_radius, self.ball_mass, self.drop_height = float(ball_radius), float(ball_mass), float(drop_height)
@@ -181,6 +188,7 @@ class BasketBall(Task):
         self._gravity = np.asarray(model.opt.gravity, dtype=np.float64)
         self.grasp.bind(model, batch_size)
         self._poses = [EffectorPose(limb) for limb in limbs]
+        self._mounts = [torch.from_numpy(self._mount_position(limb)) for limb in HANDS]
         self._start_qpos = []
         for limb, pose in zip(limbs, self._poses):
             if limb.is_virtual or limb.is_base:
@@ -236,4 +244,6 @@ class BasketBall(Task):
         return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
 
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
-        return ~self._up(physics)
+        hands = [pose(physics)[0] for pose in self._poses[: len(HANDS)]]
+        strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach for hand, mount in zip(hands, self._mounts))
+        return ~self._up(physics) | strayed.numpy().astype(bool)
