@@ -16,7 +16,7 @@ task:
 env:
   batch_size: 256
 ppo:
-  total_frames: 1966080       # 120 batches of 16384 frames per original run (the paper: millions)
+  total_frames: 983040        # 60 batches of 16384 frames per original run (the paper: millions)
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
