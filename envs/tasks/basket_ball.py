@@ -39,7 +39,8 @@ falls below ``drop_height`` (that step earns nothing) and when a hand is farther
 would bound them too, but trap them: a hand pushed against a limit moves the same whatever the
 command, so nothing brings the command back (PPO's HCL policies ended with their hands pinned
 there, away from the ball). Metric ``kept``: 1 per step with the ball above
-``drop_height`` (Table 5).
+``drop_height`` (Table 5). What PPO learns here, and that it is less than doing nothing, is in
+``results/basket_ball/README.md``.
 """
 from __future__ import annotations
 
