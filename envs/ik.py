@@ -108,3 +108,28 @@ def solve_ready_pose(
         if error(level) <= tolerance:
             return level[0].numpy()
     return ready[0].numpy()
+
+
+def limb_start_pose(model: mujoco.MjModel, limb, chain: KinematicChain, target: np.ndarray,
+                    orientation_weight: float = 0.0) -> np.ndarray:
+    """A limb's start joint positions for a task's ready point (see :func:`solve_ready_pose`).
+
+    A virtual effector or a mobile base is placed rather than posed (attached at its start), so it
+    starts at home.
+
+    Args:
+        model: the compiled model.
+        limb: the env's :class:`~unn_rl.envs.limb.Limb`.
+        chain: its chain (float64), in the frame ``target`` is given in.
+        target: (3,) the effector's start position (m).
+        orientation_weight: see :func:`solve_ready_pose`.
+
+    Raises:
+        ValueError: the point is out of reach, naming the limb and its robot.
+    """
+    if limb.is_virtual or limb.is_base:
+        return np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64)
+    try:
+        return solve_ready_pose(model, chain, target, orientation_weight=orientation_weight)
+    except ValueError as exc:
+        raise ValueError(f"ready point of limb {limb.name!r} (robot {limb.robot.config.name!r}): {exc}") from None

@@ -52,7 +52,7 @@ import torch
 
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.grasp import WeldGrasp
-from unn_rl.envs.ik import solve_ready_pose
+from unn_rl.envs.ik import limb_start_pose
 from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
@@ -132,8 +132,8 @@ class BasketBall(Task):
                     f"task {self.name!r}: robot {config.name!r} on limb {limb!r} floats free and cannot ride on the "
                     f"base; use a mounted virtual effector (robot hcl_mounted, or mode.robot=hcl_mounted)")
             hands[limb] = config.with_tool(PALM, tuple(float(x) for x in hand_size))
-        super().__init__({**hands, BASE: load_robot_config(base)}, reward_weights or {"alive": 0.1, "ball_still": 1.0, "approach": 0.5},
-                         time_limit)
+        weights = reward_weights or {"alive": 0.1, "ball_still": 1.0, "approach": 0.5}
+        super().__init__({**hands, BASE: load_robot_config(base)}, weights, time_limit)
         if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or approach_scale <= 0:
             raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0, approach_scale > 0; got "
                              f"{ball_radius}, {ball_mass}, {throw_spread}, {approach_scale}")
@@ -190,15 +190,9 @@ class BasketBall(Task):
         self.grasp.bind(model, batch_size)
         self._poses = [EffectorPose(limb) for limb in limbs]
         self._mounts = [torch.from_numpy(self._mount_position(limb)) for limb in HANDS]
-        self._start_qpos = []
-        for limb, pose in zip(limbs, self._poses):
-            if limb.is_virtual or limb.is_base:
-                self._start_qpos.append(np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64))
-                continue
-            try:
-                self._start_qpos.append(solve_ready_pose(model, pose.chain, self.ready[limb.name], orientation_weight=1.0))
-            except ValueError as exc:
-                raise ValueError(f"ready point of limb {limb.name!r} (robot {limb.robot.config.name!r}): {exc}") from None
+        # The base and the virtual hands (attached at their ready points) start at home.
+        self._start_qpos = [limb_start_pose(model, limb, pose.chain, self.ready.get(limb.name), orientation_weight=1.0)
+                            for limb, pose in zip(limbs, self._poses)]
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos, qvel = physics.qpos[ids], np.zeros((len(ids), physics.model.nv))

@@ -24,7 +24,7 @@ import torch
 
 from unn_rl.envs.arena import AttachedRobot, attach_robot, make_arena_spec
 from unn_rl.envs.grasp import WeldGrasp
-from unn_rl.envs.ik import solve_ready_pose
+from unn_rl.envs.ik import limb_start_pose
 from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
@@ -138,15 +138,9 @@ class PlankTask(Task):
         self._plank_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
         self._poses = [EffectorPose(limb) for limb in limbs]
         self.grasp.bind(model, batch_size)
-        self._ready_qpos = [self._solve_ready(model, limb, pose.chain) for limb, pose in zip(limbs, self._poses)]
-
-    def _solve_ready(self, model: mujoco.MjModel, limb, chain) -> np.ndarray:
-        if limb.is_virtual:
-            return np.asarray(model.qpos0[limb.qpos_indices], dtype=np.float64)  # attached at its ready point
-        try:
-            return solve_ready_pose(model, chain, self.ready[limb.name])
-        except ValueError as exc:
-            raise ValueError(f"ready point of limb {limb.name!r} (robot {limb.robot.config.name!r}): {exc}") from None
+        # An HCL effector is attached at its ready point, so it starts at home.
+        self._ready_qpos = [limb_start_pose(model, limb, pose.chain, self.ready[limb.name])
+                            for limb, pose in zip(limbs, self._poses)]
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
