@@ -42,12 +42,14 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
     names = list(metric_names) if metric_names is not None else list(env.observation_spec[INFO].keys())
     n = env.batch_size[0]
     rounds = math.ceil(episodes / n)
+    # Episodes each simulation contributes: the last round stops at simulation ``episodes`` mod n.
+    wanted = [rounds if i < episodes - (rounds - 1) * n else rounds - 1 for i in range(n)]
     ret, length = torch.zeros(n), torch.zeros(n, dtype=torch.long)
     sums = {name: torch.zeros(n) for name in names}
     finished: list[list[dict]] = [[] for _ in range(n)]  # each simulation's episodes, in order
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = env.reset()
-        while min(len(f) for f in finished) < rounds:
+        while any(len(f) < w for f, w in zip(finished, wanted)):
             td, root = env.step_and_maybe_reset(policy(td))
             nxt = td["next"]
             ret += nxt["reward"].reshape(n)
@@ -56,7 +58,7 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
                 sums[name] += nxt[INFO, name].reshape(n)
             done = nxt[keys.DONE].reshape(n)
             for i in done.nonzero().flatten().tolist():
-                if len(finished[i]) < rounds:
+                if len(finished[i]) < wanted[i]:
                     finished[i].append({"return": ret[i].item(), "length": int(length[i]),
                                         "sum": {name: sums[name][i].item() for name in names},
                                         "final": {name: nxt[INFO, name][i].item() for name in names}})
@@ -64,7 +66,7 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
             for name in names:
                 sums[name][done] = 0.0
             td = root
-    taken = [finished[i][r] for r in range(rounds) for i in range(n)][:episodes]
+    taken = [finished[i][r] for r in range(rounds) for i in range(n) if r < wanted[i]]
     out = {"return": [e["return"] for e in taken], "length": [e["length"] for e in taken],
            "sum": {name: [e["sum"][name] for e in taken] for name in names},
            "final": {name: [e["final"][name] for e in taken] for name in names}}
