@@ -78,7 +78,11 @@ def _now() -> str:
 def main(cfg: DictConfig) -> None:
     """Trains, evaluates and stores one run; see the module docstring."""
     info_path = os.path.join(cfg.run_dir, "run_info.json")
-    finished = os.path.isfile(info_path) and "finished" in json.load(open(info_path))
+    previous = {}  # the run's record, if it has one
+    if os.path.isfile(info_path):
+        with open(info_path) as f:
+            previous = json.load(f)
+    finished = "finished" in previous
     if cfg.resume and finished and not cfg.reevaluate:
         log.info("%s finished already; skipped (resume=false runs it again, reevaluate=true evaluates it again)",
                  cfg.run_dir)
@@ -141,7 +145,7 @@ def main(cfg: DictConfig) -> None:
     info = {"commit": _commit(), "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]], "started": started,
             "finished": _now(), "wall_s": round(time.perf_counter() - clock, 1), "frames": result["frames"]}
     if cfg.reevaluate:  # the training's record stays; the new evaluation is noted beside it
-        info = {**json.load(open(info_path)), "reevaluated": info}
+        info = {**previous, "reevaluated": info}
     with open(info_path, "w") as f:
         json.dump(info, f, indent=1)
     log.info("results in %s", os.path.abspath(run_dir))
