@@ -13,7 +13,7 @@ from unn_rl.contract import ContractError
 from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.reacher import Reacher
 from unn_rl.envs.unn_env import UNNEnv
-from unn_rl.modules.input_module import input_contract, make_input_module
+from unn_rl.modules.input_module import ForwardKinematics, input_contract, make_input_module
 from unn_rl.modules.networks import make_mlp
 from unn_rl.modules.output_module import (
     make_frozen_output_module,
@@ -25,7 +25,7 @@ from unn_rl.modules.task_module import make_task_network, task_contract, task_in
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline, ppo_keys
-from unn_rl.ppo import make_loss
+from unn_rl.ppo import collection_policy, make_loss
 from unn_rl.routing import network_stage
 from unn_rl.store import load_module, save_module
 
@@ -172,8 +172,9 @@ def test_ppo_loss_trains_only_the_sampled_stage(kuka_env):
     assert all(p.grad is None for p in limbs[0].output.parameters())
 
 
-def test_ppo_loss_stops_at_the_sampled_stage_with_the_full_pipelines_figures(kuka_env):
-    # make_loss skips the frozen stages after the sample (here an output module with its DLS
+def test_ppo_loss_runs_only_the_trained_span_with_the_full_pipelines_figures(kuka_env):
+    # make_loss skips the frozen modules before the trained stage (the input module, whose output
+    # the collection policy keeps) and after its sample (here an output module with its DLS
     # prior): every loss figure and gradient is the full pipeline's, the entropy's draw included.
     limbs = [make_limb_modules(limb, prior="dls") for limb in kuka_env.limbs]
     task = make_task_network(1, 7)
@@ -181,11 +182,14 @@ def test_ppo_loss_stops_at_the_sampled_stage_with_the_full_pipelines_figures(kuk
     critic = ValueOperator(make_mlp(7, 1, (16,)), in_keys=["task_obs"])
     cfg = PPOConfig()
     loss, advantage = make_loss(policy, critic, keys.TASK_STAGE, cfg)
+    assert keys.effector_state("arm") in loss.actor_network.in_keys
+    assert not any(isinstance(getattr(m, "module", None), ForwardKinematics) for m in loss.actor_network.module)
     full = ClipPPOLoss(policy, critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
                        critic_coeff=cfg.critic_coef, loss_critic_type="l2", normalize_advantage=cfg.normalize_advantage)
     full.set_keys(**dict(zip(("action", "sample_log_prob"), ppo_keys(keys.TASK_STAGE))))
     with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
-        data = advantage(kuka_env.rollout(5, policy, break_when_any_done=False)).reshape(-1)
+        data = advantage(kuka_env.rollout(5, collection_policy(policy), break_when_any_done=False)).reshape(-1)
+    assert keys.effector_state("arm") in data.keys(True)
     figures = []
     for module in (full, loss):
         task.zero_grad(set_to_none=True)
@@ -198,6 +202,14 @@ def test_ppo_loss_stops_at_the_sampled_stage_with_the_full_pipelines_figures(kuk
         torch.testing.assert_close(got[name], expected[name], rtol=0, atol=0)
     for grad, expected_grad in zip(grads, expected_grads):
         torch.testing.assert_close(grad, expected_grad, rtol=0, atol=0)
+
+
+def test_collection_policy_keeps_only_what_the_loss_reads(kuka_env):
+    limbs = [make_limb_modules(limb) for limb in kuka_env.limbs]
+    policy = make_unn_pipeline(limbs, make_task_network(1, 7), trained="task")
+    kept = collection_policy(policy).out_keys
+    assert set(kept) - set(policy.out_keys) == {keys.effector_state("arm")}
+    assert list(kept[: len(policy.out_keys)]) == list(policy.out_keys)
 
 
 def test_swapping_robot_modules_keeps_task_module_bit_identical(tmp_path):

@@ -81,16 +81,29 @@ def make_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueO
     return ValueOperator(mlp, in_keys=in_keys)
 
 
-def up_to_sampled_stage(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
-    """The pipeline's modules up to its trained stage's sampling, sharing their parameters.
+def loss_actor(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
+    """The span of the pipeline that PPO's loss runs, sharing its modules and parameters.
 
-    What comes after the sample (its router, the frozen stages downstream) does not change the
-    sample's distribution. Left in, tensordict treats the pipeline as a composite distribution and
-    runs all of it, the output modules' DLS prior included, on every PPO minibatch.
+    It runs from the first module with trainable parameters to the trained stage's sample. The
+    modules after the sample (its router, the frozen stages downstream) do not change the sample's
+    distribution: left in, tensordict treats the pipeline as a composite distribution and runs all
+    of it, the output modules' DLS prior included, on every minibatch. The frozen modules before
+    it (the input modules' forward kinematics, a frozen task module) gave the same outputs when
+    the batch was collected: :func:`collection_policy` keeps those outputs in the batch.
     """
     modules = list(actor.module)
     last = max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
-    return ProbabilisticTensorDictSequential(*modules[: last + 1])
+    first = next(i for i, module in enumerate(modules) if any(p.requires_grad for p in module.parameters()))
+    return ProbabilisticTensorDictSequential(*modules[first: last + 1])
+
+
+def collection_policy(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
+    """The actor, also keeping in its output what :func:`loss_actor` reads from the frozen modules before it."""
+    written = [key for module in actor.module for key in module.out_keys]
+    kept = [key for key in loss_actor(actor).in_keys if key in written and key not in actor.out_keys]
+    if not kept:
+        return actor
+    return ProbabilisticTensorDictSequential(*actor.module, selected_out_keys=[*actor.out_keys, *kept])
 
 
 def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule, stage: str, cfg: PPOConfig
@@ -98,8 +111,8 @@ def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule
     """ClipPPOLoss on the trained stage's sample and log-prob, and the GAE that feeds it.
 
     Args:
-        actor: the pipeline with ``stage`` trained; the loss runs it up to the stage's sample
-            (:func:`up_to_sampled_stage`).
+        actor: the pipeline with ``stage`` trained; the loss runs the span :func:`loss_actor`
+            gives, on batches collected with :func:`collection_policy`.
         critic: the value network (:func:`make_value_network`).
         stage: the trained stage (its :func:`~unn_rl.pipeline.ppo_keys` are the action pair).
         cfg: clip, entropy and critic coefficients, gamma and lambda.
@@ -107,7 +120,7 @@ def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule
     Returns:
         The loss module and the advantage module.
     """
-    loss = ClipPPOLoss(up_to_sampled_stage(actor), critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
+    loss = ClipPPOLoss(loss_actor(actor), critic, clip_epsilon=cfg.clip_epsilon, entropy_coeff=cfg.entropy_coef,
                        critic_coeff=cfg.critic_coef, loss_critic_type="l2",
                        normalize_advantage=cfg.normalize_advantage)
     action, log_prob = ppo_keys(stage)
@@ -230,14 +243,15 @@ def train(
     # The pipelines are feed-forward: they need none of the env transforms (InitTracker, primers)
     # the collector would otherwise look for and warn about.
     total = remaining_batches * cfg.frames_per_batch
+    policy = collection_policy(actor)
     if workers:
         # Each worker's batch is concatenated along the simulations (cat_results=0): the batch
         # stays (simulations, time), as with one process.
-        collector = MultiSyncCollector(list(env_factories), actor, frames_per_batch=cfg.frames_per_batch,
+        collector = MultiSyncCollector(list(env_factories), policy, frames_per_batch=cfg.frames_per_batch,
                                        total_frames=total, device="cpu", storing_device="cpu", cat_results=0,
                                        auto_register_policy_transforms=False)
     else:
-        collector = Collector(env, actor, frames_per_batch=cfg.frames_per_batch, total_frames=total, device="cpu",
+        collector = Collector(env, policy, frames_per_batch=cfg.frames_per_batch, total_frames=total, device="cpu",
                               storing_device="cpu", auto_register_policy_transforms=False)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
