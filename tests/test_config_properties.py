@@ -7,6 +7,7 @@ build.
 """
 import math
 
+import pytest
 from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 from hypothesis import HealthCheck, given, settings
@@ -56,3 +57,21 @@ def test_random_overrides_fail_clearly_or_check(choices, groups):
 
 def test_report_how_many_overrides_were_tried():
     print(f"\nconfig property test: {len(TRIED)} random override sets tried")
+
+
+@pytest.mark.parametrize("override, message", [
+    ("ppo.lr=inf", "invalid config ppo.lr: must be a finite number, got inf"),
+    ("ppo.gamma=nan", "invalid config ppo.gamma: must be in [0, 1], got nan"),
+    ("task.time_limit=inf", "invalid config task: time_limit must be a whole number of policy steps >= 1, got inf"),
+    ("task.time_limit=2.5", "invalid config task: time_limit must be a whole number of policy steps >= 1, got 2.5"),
+    ("task.reward_weights.track=-inf", "invalid config task: reward_weights.track must be a finite number, got -inf"),
+])
+def test_non_finite_and_fractional_values_are_refused_by_name(override, message):
+    # Found by the property test above: these used to pass the checks (lr=inf) or fail deep in
+    # the task's constructor with an OverflowError (time_limit=inf).
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["task=tennis", "mode=ppo", override])
+    cfg.run_dir = "unused"
+    with pytest.raises(ConfigError) as err:
+        check_config(cfg)
+    assert str(err.value) == message

@@ -7,6 +7,7 @@ Each config section is a dataclass whose ``__post_init__`` checks its values;
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from typing import Any, TypeVar
 
@@ -156,6 +157,25 @@ class LoggerConfig:
 T = TypeVar("T")
 
 
+def _non_finite_field(section: Any) -> str | None:
+    """The dotted name of the first float field that is NaN or infinite (nested sections included)."""
+    for field in dataclasses.fields(section):
+        value = getattr(section, field.name)
+        if dataclasses.is_dataclass(value):
+            inner = _non_finite_field(value)
+            if inner is not None:
+                return f"{field.name}.{inner}"
+        elif isinstance(value, float) and not math.isfinite(value):
+            return field.name
+    return None
+
+
+def _get_dotted(section: Any, dotted: str) -> Any:
+    for part in dotted.split("."):
+        section = getattr(section, part)
+    return section
+
+
 def load_section(name: str, node: Any, schema: type[T]) -> T:
     """Checks one config section against its dataclass schema and returns it as that dataclass.
 
@@ -173,7 +193,11 @@ def load_section(name: str, node: Any, schema: type[T]) -> T:
         if OmegaConf.is_config(node):  # resolve interpolations while the whole config is in reach
             node = OmegaConf.to_container(node, resolve=True)
         merged = OmegaConf.merge(OmegaConf.structured(schema), node if node is not None else {})
-        return OmegaConf.to_object(merged)
+        section = OmegaConf.to_object(merged)
+        bad = _non_finite_field(section)
+        if bad is not None:
+            raise _FieldError(bad, f"must be a finite number, got {_get_dotted(section, bad)}")
+        return section
     except OmegaConfBaseException as exc:
         key = ".".join(part for part in (name, getattr(exc, "full_key", None)) if part)
         raise ConfigError(f"invalid config {key}: {str(exc).splitlines()[0]}") from None

@@ -9,6 +9,7 @@ is reported so it can be logged.
 from __future__ import annotations
 
 import abc
+import math
 from collections.abc import Mapping
 
 import mujoco
@@ -64,8 +65,15 @@ class Task(abc.ABC):
             raise TaskInterfaceError(
                 f"task {self.name!r}: unknown reward term(s) {sorted(unknown)}; terms are {self.reward_term_names}"
             )
+        weights = {k: float(reward_weights.get(k, 0.0)) for k in self.reward_term_names}
+        bad = [k for k, w in weights.items() if not math.isfinite(w)]
+        if bad:
+            raise ValueError(f"reward_weights.{bad[0]} must be a finite number, got {weights[bad[0]]}")
+        whole = isinstance(time_limit, int) or (isinstance(time_limit, float) and time_limit.is_integer())
+        if isinstance(time_limit, bool) or not whole or time_limit < 1:
+            raise ValueError(f"time_limit must be a whole number of policy steps >= 1, got {time_limit!r}")
         self.robots = dict(robots)
-        self.reward_weights = {k: float(reward_weights.get(k, 0.0)) for k in self.reward_term_names}
+        self.reward_weights = weights
         self.time_limit = int(time_limit)
         self.limbs: list[Limb] = []
 
