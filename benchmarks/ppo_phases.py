@@ -1,0 +1,103 @@
+"""Where a PPO batch's time goes: the Tennis UNN with the Table 1 settings, phase by phase.
+
+One command, from the repository root (nothing else running)::
+
+    python -m benchmarks.ppo_phases            # batch 256, 6 PPO batches, the first one not counted
+
+It builds the same parts :func:`unn_rl.ppo.train` uses (the collector over the batched env, GAE,
+ClipPPOLoss on :func:`~unn_rl.ppo.loss_actor`, Adam) and times each phase of a batch: collection,
+GAE, filling the minibatch buffer, the loss forward, backward, and clipping plus the optimiser
+step. It prints milliseconds per 16,384-frame batch and the frame rate they add up to.
+"""
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+import time
+
+import torch
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
+
+from benchmarks.bench_throughput import make_tennis_env
+from benchmarks.ppo_runs import table1_ppo_settings
+from unn_rl.modes import UNNMode, make_mode_policy
+from unn_rl.ppo import collection_policy, make_loss, make_value_network
+
+
+def phase_times(batch: int, batches: int) -> dict[str, float]:
+    """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one."""
+    env = make_tennis_env(batch)
+    frames_per_batch = table1_ppo_settings(1).frames_per_batch
+    cfg = table1_ppo_settings((batches + 1) * frames_per_batch)
+    policy = make_mode_policy(UNNMode(), env, cfg.frames_per_batch)
+    critic = make_value_network(env, cfg.critic_hidden)
+    loss_module, advantage = make_loss(policy.actor, critic, policy.stage, cfg)
+    params = list(policy.trainable) + list(critic.parameters())
+    optimizer = torch.optim.Adam(params, lr=cfg.lr, eps=1e-5)
+    collector = Collector(env, collection_policy(policy.actor), frames_per_batch=cfg.frames_per_batch,
+                          total_frames=cfg.total_frames, auto_register_policy_transforms=False)
+    buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
+                                    sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
+    totals: dict[str, float] = collections.defaultdict(float)
+    clock = time.perf_counter
+    for index, data in enumerate(_timed(collector, totals, clock)):
+        if index == 0:
+            totals.clear()  # the first batch pays for warm-up
+        for _ in range(cfg.epochs):
+            start = clock()
+            with torch.no_grad():
+                data = advantage(data)
+            totals["gae"] += clock() - start
+            start = clock()
+            buffer.extend(data.reshape(-1))
+            totals["buffer"] += clock() - start
+            minibatches = iter(buffer)
+            while True:
+                start = clock()
+                minibatch = next(minibatches, None)
+                if minibatch is None:
+                    break
+                losses = loss_module(minibatch)
+                total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+                totals["loss_forward"] += clock() - start
+                start = clock()
+                optimizer.zero_grad(set_to_none=True)
+                total.backward()
+                totals["backward"] += clock() - start
+                start = clock()
+                torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+                optimizer.step()
+                totals["optimizer_step"] += clock() - start
+    collector.shutdown()
+    env.close()
+    per_batch = {name: 1000 * seconds / batches for name, seconds in totals.items()}
+    per_batch["frames_per_s"] = cfg.frames_per_batch / (sum(per_batch.values()) / 1000)
+    return per_batch
+
+
+def _timed(collector, totals, clock):
+    iterator = iter(collector)
+    while True:
+        start = clock()
+        data = next(iterator, None)
+        if data is None:
+            return
+        totals["collection"] += clock() - start
+        yield data
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--batch", type=int, default=256, help="simulations in the env's batch")
+    parser.add_argument("--batches", type=int, default=5, help="PPO batches counted (after one warm-up batch)")
+    args = parser.parse_args(argv)
+    torch.set_num_threads(1)
+    figures = phase_times(args.batch, args.batches)
+    print(json.dumps({name: round(value, 1) for name, value in figures.items()}))
+
+
+if __name__ == "__main__":
+    main()
