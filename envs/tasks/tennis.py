@@ -158,8 +158,8 @@ class Tennis(Task):
         pos, vel = self.ball(physics)
         return torch.from_numpy(np.concatenate([pos, vel], axis=1))
 
-    def _count_events(self, sensordata: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Bounces and paddle hits over the substeps of one step, updating the contact state."""
+    def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
+        """Counts the step's bounces and paddle hits over its substeps, updating the contact state."""
         bounces = np.zeros(self.batch_size)
         hits = np.zeros(self.batch_size)
         for sub in range(sensordata.shape[1]):
@@ -172,11 +172,10 @@ class Tennis(Task):
             bounces += wall_onset & self.armed
             self.armed &= ~wall_onset
             self._in_wall_contact, self._in_paddle_contact = wall, paddle
-        return bounces, hits
+        self._events = (bounces, hits)
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
-        bounces, hits = self._count_events(sensordata)
-        self._events = (bounces, hits)
+        bounces, hits = self._events
         paddle, _ = self.paddle(physics)
         ball, _ = self.ball(physics)
         distance2 = ((paddle - torch.from_numpy(ball)) ** 2).sum(-1)
