@@ -3,8 +3,8 @@
 name: biped_walk
 time_limit: 1000              # policy steps (20 s at 50 Hz)
 reward_weights: {forward: 1.0, lateral: 1.0, height: 1.0}  # Eqs. 10-13
-# Start stance bias, the same knee-back semi-folded postures the leg output modules were trained
-# towards (scripts/train_pretrained.sh).
+# Start stance bias, the knee-back semi-folded postures the leg output modules are trained towards
+# (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}
 stance_depth: 0.8             # foot start depth under the hip, fraction of the leg's reach
 hip_width: 0.12               # m
