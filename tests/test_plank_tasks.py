@@ -55,6 +55,7 @@ GRASPS = [(RaisePlank, {"arm": "kuka"}, "raised"), (RaisePlank, {"arm": "generic
           (RaisePlank, {"arm": "hcl"}, "raised"),
           (CooperativeMovePlank, {"left": "generic3", "right": "generic3"}, "near_goal"),
           (CooperativeMovePlank, {"left": "hcl", "right": "hcl"}, "near_goal"),
+          (DualArmRaisePlank, {"left": "kuka", "right": "kuka"}, "near_goal"),
           (DualArmRaisePlank, {"left": "hcl", "right": "hcl"}, "near_goal")]
 
 
