@@ -43,7 +43,7 @@ def phase_times(batch: int, batches: int) -> dict[str, float]:
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     totals: dict[str, float] = collections.defaultdict(float)
     clock = time.perf_counter
-    for index, data in enumerate(_timed(collector, totals, clock)):
+    for index, data in enumerate(_timed(collector, totals, "collection")):
         if index == 0:
             totals.clear()  # the first batch pays for warm-up
         for _ in range(cfg.epochs):
@@ -54,12 +54,9 @@ def phase_times(batch: int, batches: int) -> dict[str, float]:
             start = clock()
             buffer.extend(data.reshape(-1))
             totals["buffer"] += clock() - start
-            minibatches = iter(buffer)
-            while True:
+            # Drawing a minibatch counts as part of the loss forward.
+            for minibatch in _timed(buffer, totals, "loss_forward"):
                 start = clock()
-                minibatch = next(minibatches, None)
-                if minibatch is None:
-                    break
                 losses = loss_module(minibatch)
                 total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
                 totals["loss_forward"] += clock() - start
@@ -78,15 +75,16 @@ def phase_times(batch: int, batches: int) -> dict[str, float]:
     return per_batch
 
 
-def _timed(collector, totals, clock):
-    iterator = iter(collector)
+def _timed(iterable, totals: dict[str, float], name: str):
+    """Yields ``iterable``'s items, adding the time each took to produce to ``totals[name]``."""
+    iterator = iter(iterable)
     while True:
-        start = clock()
-        data = next(iterator, None)
-        if data is None:
+        start = time.perf_counter()
+        item = next(iterator, None)
+        if item is None:
             return
-        totals["collection"] += clock() - start
-        yield data
+        totals[name] += time.perf_counter() - start
+        yield item
 
 
 def main(argv: list[str] | None = None) -> None:
