@@ -157,23 +157,17 @@ class LoggerConfig:
 T = TypeVar("T")
 
 
-def _non_finite_field(section: Any) -> str | None:
-    """The dotted name of the first float field that is NaN or infinite (nested sections included)."""
+def _non_finite_field(section: Any) -> tuple[str, float] | None:
+    """The dotted name and value of the first float field that is NaN or infinite (nested sections included)."""
     for field in dataclasses.fields(section):
         value = getattr(section, field.name)
         if dataclasses.is_dataclass(value):
             inner = _non_finite_field(value)
             if inner is not None:
-                return f"{field.name}.{inner}"
+                return f"{field.name}.{inner[0]}", inner[1]
         elif isinstance(value, float) and not math.isfinite(value):
-            return field.name
+            return field.name, value
     return None
-
-
-def _get_dotted(section: Any, dotted: str) -> Any:
-    for part in dotted.split("."):
-        section = getattr(section, part)
-    return section
 
 
 def load_section(name: str, node: Any, schema: type[T]) -> T:
@@ -196,7 +190,7 @@ def load_section(name: str, node: Any, schema: type[T]) -> T:
         section = OmegaConf.to_object(merged)
         bad = _non_finite_field(section)
         if bad is not None:
-            raise _FieldError(bad, f"must be a finite number, got {_get_dotted(section, bad)}")
+            raise _FieldError(bad[0], f"must be a finite number, got {bad[1]}")
         return section
     except OmegaConfBaseException as exc:
         key = ".".join(part for part in (name, getattr(exc, "full_key", None)) if part)
