@@ -7,7 +7,8 @@ One command, from the repository root (nothing else running)::
 It builds the same parts :func:`unn_rl.ppo.train` uses (the collector over the batched env, GAE,
 ClipPPOLoss on :func:`~unn_rl.ppo.loss_actor`, Adam) and times each phase of a batch: collection,
 GAE, filling the minibatch buffer, the loss forward, backward, and clipping plus the optimiser
-step. It prints milliseconds per 16,384-frame batch and the frame rate they add up to.
+step, the update phases with ``ppo.update_threads`` torch threads as in training. It prints
+milliseconds per 16,384-frame batch and the frame rate they add up to.
 """
 from __future__ import annotations
 
@@ -24,14 +25,14 @@ from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 from benchmarks.bench_throughput import make_tennis_env
 from benchmarks.ppo_runs import table1_ppo_settings
 from unn_rl.modes import UNNMode, make_mode_policy
-from unn_rl.ppo import collection_policy, make_loss, make_value_network
+from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_threads
 
 
 def phase_times(batch: int, batches: int) -> dict[str, float]:
     """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one."""
     env = make_tennis_env(batch)
     frames_per_batch = table1_ppo_settings(1).frames_per_batch
-    cfg = table1_ppo_settings((batches + 1) * frames_per_batch)
+    cfg = table1_ppo_settings((batches + 1) * frames_per_batch, env.physics.nthread)
     policy = make_mode_policy(UNNMode(), env, cfg.frames_per_batch)
     critic = make_value_network(env, cfg.critic_hidden)
     loss_module, advantage = make_loss(policy.actor, critic, policy.stage, cfg)
@@ -46,28 +47,29 @@ def phase_times(batch: int, batches: int) -> dict[str, float]:
     for index, data in enumerate(_timed(collector, totals, "collection")):
         if index == 0:
             totals.clear()  # the first batch pays for warm-up
-        for _ in range(cfg.epochs):
-            start = clock()
-            with torch.no_grad():
-                data = advantage(data)
-            totals["gae"] += clock() - start
-            start = clock()
-            buffer.extend(data.reshape(-1))
-            totals["buffer"] += clock() - start
-            # Drawing a minibatch counts as part of the loss forward.
-            for minibatch in _timed(buffer, totals, "loss_forward"):
+        with torch_threads(cfg.update_threads):
+            for _ in range(cfg.epochs):
                 start = clock()
-                losses = loss_module(minibatch)
-                total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
-                totals["loss_forward"] += clock() - start
+                with torch.no_grad():
+                    data = advantage(data)
+                totals["gae"] += clock() - start
                 start = clock()
-                optimizer.zero_grad(set_to_none=True)
-                total.backward()
-                totals["backward"] += clock() - start
-                start = clock()
-                torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
-                optimizer.step()
-                totals["optimizer_step"] += clock() - start
+                buffer.extend(data.reshape(-1))
+                totals["buffer"] += clock() - start
+                # Drawing a minibatch counts as part of the loss forward.
+                for minibatch in _timed(buffer, totals, "loss_forward"):
+                    start = clock()
+                    losses = loss_module(minibatch)
+                    total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+                    totals["loss_forward"] += clock() - start
+                    start = clock()
+                    optimizer.zero_grad(set_to_none=True)
+                    total.backward()
+                    totals["backward"] += clock() - start
+                    start = clock()
+                    torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+                    optimizer.step()
+                    totals["optimizer_step"] += clock() - start
     collector.shutdown()
     env.close()
     per_batch = {name: 1000 * seconds / batches for name, seconds in totals.items()}

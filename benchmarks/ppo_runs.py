@@ -38,16 +38,22 @@ from unn_rl.run_logging import make_run_logger
 TABLE1_CONFIG = os.path.join(CONF_DIR, "experiment", "tennis_table1.yaml")
 
 
-def table1_ppo_settings(frames: int) -> PPOConfig:
-    """The Table 1 experiment's PPO section, with another frame budget."""
+def table1_ppo_settings(frames: int, physics_threads: int = 2) -> PPOConfig:
+    """The Table 1 experiment's PPO section, with another frame budget.
+
+    Args:
+        frames: the frame budget.
+        physics_threads: the env's physics threads; the update gets as many torch threads, as
+            ``conf/config.yaml`` sets it (``ppo.update_threads: ${env.nthread}``).
+    """
     section = OmegaConf.to_container(OmegaConf.load(TABLE1_CONFIG)["ppo"])
-    return load_section("ppo", {**section, "total_frames": frames}, PPOConfig)
+    return load_section("ppo", {**section, "total_frames": frames, "update_threads": physics_threads}, PPOConfig)
 
 
 def tennis_unn_ppo(frames: int, batch: int) -> dict:
     """Trains the Tennis UNN for ``frames`` frames; returns frames/s (collection plus optimisation)."""
     env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=batch, substeps=4, nthread=2)
-    ppo = table1_ppo_settings(frames)
+    ppo = table1_ppo_settings(frames, env.physics.nthread)
     policy = make_mode_policy(UNNMode(), env, ppo.frames_per_batch)
     critic = make_value_network(env, ppo.critic_hidden)
     with tempfile.TemporaryDirectory() as run_dir:

@@ -28,6 +28,7 @@ ppo:                          # unn_rl.ppo.PPOConfig
   collector_workers: 0        # 0: collect in this process; n: TorchRL MultiSyncCollector, n processes
   init_log_std: null          # the trained networks' starting log-std (exploration); null: their own
   reward_scale: 1.0           # rewards x this before GAE (critic targets of order one); logs keep task units
+  update_threads: ${env.nthread}  # torch threads for GAE and the updates (the physics cores idle then); 0: torch_threads
 
 env:                          # unn_rl.envs.unn_env.UNNEnv
   batch_size: 256             # simulations stepped together

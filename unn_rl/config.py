@@ -69,6 +69,12 @@ class PPOConfig:
             the critic learns returns of order one when a task's are in the hundreds (its
             gradient would otherwise dominate the shared gradient-norm clip); the logged
             returns stay in the task's units.
+        update_threads: torch's intra-op threads while GAE and the minibatch updates run; the
+            collection keeps ``torch_threads``, and 0 keeps it throughout. In a synchronous loop
+            the cores that step the physics during collection are idle during the update, so the
+            default config sets this to ``env.nthread``. Set it to 0 (or lower ``env.nthread``)
+            where several runs share the cores: a thread that waits for a busy core slows the
+            update down instead.
     """
 
     total_frames: int = 1_000_000
@@ -89,6 +95,7 @@ class PPOConfig:
     collector_workers: int = 0
     init_log_std: float | None = None
     reward_scale: float = 1.0
+    update_threads: int = 0
 
     def __post_init__(self):
         check_at_least_one(self, ("total_frames", "frames_per_batch", "epochs", "minibatch_size", "checkpoint_every"))
@@ -101,6 +108,7 @@ class PPOConfig:
         for name in ("entropy_coef", "critic_coef"):
             check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
         check_field(self.collector_workers >= 0, "collector_workers", f"must be >= 0, got {self.collector_workers}")
+        check_field(self.update_threads >= 0, "update_threads", f"must be >= 0, got {self.update_threads}")
         # GaussianMLP clamps its log-std to [-5, 1]: a start outside would not be the start.
         check_field(self.init_log_std is None or -5 <= self.init_log_std <= 1, "init_log_std",
                     f"must be in [-5, 1] or null, got {self.init_log_std}")

@@ -18,11 +18,12 @@ batch exactly once.
 from __future__ import annotations
 
 import collections
+import contextlib
 import dataclasses
 import math
 import os
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
 import torch
@@ -128,6 +129,18 @@ def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule
     # vectorized=None would silently fall back to the Python-loop estimator in torchrl 0.15.
     advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, vectorized=True)
     return loss, advantage
+
+
+@contextlib.contextmanager
+def torch_threads(n: int) -> Iterator[None]:
+    """Runs the block with ``n`` torch intra-op threads (0: unchanged), restoring the count after."""
+    previous = torch.get_num_threads()
+    if n:
+        torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(previous)
 
 
 class EpisodeTracker:
@@ -277,21 +290,22 @@ def train(
             for group in optimizer.param_groups:
                 group["lr"] = lr
             figures = collections.defaultdict(list)
-            for _ in range(cfg.epochs):
-                with torch.no_grad():
-                    data = advantage(data)  # recomputed each epoch, as the critic moves
-                buffer.extend(data.reshape(-1))
-                for minibatch in buffer:
-                    losses = loss_module(minibatch)
-                    total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
-                    optimizer.zero_grad(set_to_none=True)
-                    total.backward()
-                    grad_norm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
-                    optimizer.step()
-                    for name in LOSS_FIGURES:
-                        if name in losses.keys():
-                            figures[name].append(losses[name].detach().mean().item())
-                    figures["grad_norm"].append(grad_norm.item())
+            with torch_threads(cfg.update_threads):
+                for _ in range(cfg.epochs):
+                    with torch.no_grad():
+                        data = advantage(data)  # recomputed each epoch, as the critic moves
+                    buffer.extend(data.reshape(-1))
+                    for minibatch in buffer:
+                        losses = loss_module(minibatch)
+                        total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+                        optimizer.zero_grad(set_to_none=True)
+                        total.backward()
+                        grad_norm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
+                        optimizer.step()
+                        for name in LOSS_FIGURES:
+                            if name in losses.keys():
+                                figures[name].append(losses[name].detach().mean().item())
+                        figures["grad_norm"].append(grad_norm.item())
             collector.update_policy_weights_()
 
             frames += data.numel()
