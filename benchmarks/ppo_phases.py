@@ -28,11 +28,18 @@ from unn_rl.modes import UNNMode, make_mode_policy
 from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_threads
 
 
-def phase_times(batch: int, batches: int) -> dict[str, float]:
-    """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one."""
+def phase_times(batch: int, batches: int, update_threads: int | None = None) -> dict[str, float]:
+    """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one.
+
+    Args:
+        batch: simulations in the env's batch.
+        batches: PPO batches counted.
+        update_threads: ``ppo.update_threads``; None: the env's physics threads, as in training.
+    """
     env = make_tennis_env(batch)
     frames_per_batch = table1_ppo_settings(1).frames_per_batch
-    cfg = table1_ppo_settings((batches + 1) * frames_per_batch, env.physics.nthread)
+    threads = env.physics.nthread if update_threads is None else update_threads
+    cfg = table1_ppo_settings((batches + 1) * frames_per_batch, threads)
     policy = make_mode_policy(UNNMode(), env, cfg.frames_per_batch)
     critic = make_value_network(env, cfg.critic_hidden)
     loss_module, advantage = make_loss(policy.actor, critic, policy.stage, cfg)
@@ -93,9 +100,11 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batch", type=int, default=256, help="simulations in the env's batch")
     parser.add_argument("--batches", type=int, default=5, help="PPO batches counted (after one warm-up batch)")
+    parser.add_argument("--update-threads", type=int, default=None,
+                        help="torch threads of the update phases (0: the collection's 1); default: the physics threads")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    figures = phase_times(args.batch, args.batches)
+    figures = phase_times(args.batch, args.batches, args.update_threads)
     print(json.dumps({name: round(value, 1) for name, value in figures.items()}))
 
 

@@ -38,16 +38,16 @@ from unn_rl.run_logging import make_run_logger
 TABLE1_CONFIG = os.path.join(CONF_DIR, "experiment", "tennis_table1.yaml")
 
 
-def table1_ppo_settings(frames: int, physics_threads: int = 2) -> PPOConfig:
+def table1_ppo_settings(frames: int, update_threads: int = 2) -> PPOConfig:
     """The Table 1 experiment's PPO section, with another frame budget.
 
     Args:
         frames: the frame budget.
-        physics_threads: the env's physics threads; the update gets as many torch threads, as
-            ``conf/config.yaml`` sets it (``ppo.update_threads: ${env.nthread}``).
+        update_threads: torch threads of the update; in training, ``conf/config.yaml`` gives it
+            the env's physics threads (``ppo.update_threads: ${env.nthread}``).
     """
     section = OmegaConf.to_container(OmegaConf.load(TABLE1_CONFIG)["ppo"])
-    return load_section("ppo", {**section, "total_frames": frames, "update_threads": physics_threads}, PPOConfig)
+    return load_section("ppo", {**section, "total_frames": frames, "update_threads": update_threads}, PPOConfig)
 
 
 def tennis_unn_ppo(frames: int, batch: int) -> dict:

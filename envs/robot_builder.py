@@ -75,12 +75,14 @@ def _add_actuators(spec: mujoco.MjSpec, cfg: RobotConfig) -> None:
     for joint in cfg.joints:
         # One servo per DoF: a ball (free) joint's gear picks one of its 3 (6) velocity components.
         ndof = JOINT_DOF.get(joint.type, 1)
+        # A free joint's DoFs are 3 translations, then 3 rotations; a ball joint's 3 rotations.
+        first_rotation = {"free": 3, "ball": 0}.get(joint.type, ndof)
         for k in range(ndof):
             gear = np.eye(6)[k]
             name = f"{joint.name}_v{k}" if ndof > 1 else f"{joint.name}_v"
             act = spec.add_actuator(name=name, target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
             act.gear = gear.tolist()
-            act.set_to_velocity(kv=act_cfg.kv)
+            act.set_to_velocity(kv=act_cfg.angular_kv if k >= first_rotation else act_cfg.kv)
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.ctrlrange = [-joint.max_velocity, joint.max_velocity]
             act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE

@@ -69,12 +69,19 @@ class EffectorConfig:
 
 @dataclasses.dataclass(frozen=True)
 class ActuationConfig:
-    """How joint commands reach the simulation: velocity servos with a gain and force limit."""
+    """How joint commands reach the simulation: velocity servos with a gain and force limit.
+
+    ``angular_kv`` is the gain of the servos on a free or ball joint's rotational DoFs (``kv``
+    unless given): a virtual effector's body is light in translation but its rotational inertia
+    is tiny, so a translational gain stiff enough to carry a load would make its rotation
+    unstable at the control step.
+    """
 
     type: str
     kv: float
     force_limit: float
     gravity_compensation: bool
+    angular_kv: float
 
 
 @dataclasses.dataclass(frozen=True)
@@ -216,12 +223,15 @@ def parse_robot_config(data: Any, source: str) -> RobotConfig:
     base_radius = r.number(r.get(base, "radius", "base.", 0.0), "base.radius")
 
     actuation_data = r.mapping(r.get(data, "actuation", ""), "actuation")
-    r.check_keys(actuation_data, "actuation.", {"type", "kv", "force_limit", "max_velocity", "gravity_compensation"})
+    r.check_keys(actuation_data, "actuation.",
+                 {"type", "kv", "angular_kv", "force_limit", "max_velocity", "gravity_compensation"})
+    kv = r.number(r.get(actuation_data, "kv", "actuation."), "actuation.kv", positive=True)
     actuation = ActuationConfig(
         type=r.choice(r.get(actuation_data, "type", "actuation.", "velocity"), "actuation.type", ACTUATION_TYPES),
-        kv=r.number(r.get(actuation_data, "kv", "actuation."), "actuation.kv", positive=True),
+        kv=kv,
         force_limit=r.number(r.get(actuation_data, "force_limit", "actuation."), "actuation.force_limit", positive=True),
         gravity_compensation=bool(r.get(actuation_data, "gravity_compensation", "actuation.", True)),
+        angular_kv=r.number(r.get(actuation_data, "angular_kv", "actuation.", kv), "actuation.angular_kv", positive=True),
     )
     default_max_velocity = r.number(
         r.get(actuation_data, "max_velocity", "actuation."), "actuation.max_velocity", positive=True

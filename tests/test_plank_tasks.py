@@ -111,6 +111,33 @@ def test_dual_arm_pads_catch_only_together():
     env.close()
 
 
+@pytest.mark.parametrize("robot", ["hcl", "kuka"])
+def test_held_plank_sinks_little_under_a_zero_command(robot):
+    """Both effectors hold the dual-arm plank still: under a zero command it sinks under 2 cm in 1 s.
+
+    Gravity compensation holds up an effector, not its load; the servos' stiffness must.
+    """
+    env = UNNEnv(_task(DualArmRaisePlank, {"left": robot, "right": robot}), batch_size=2, seed=3)
+    policy = ScriptedGrasp(env, _grasp_points, env.task.goal.numpy() - env.task.plank_start, face_down=False)
+    td = env.reset()
+    for _ in range(250):
+        td = env.step(policy(td))["next"]
+    assert env.task.grasp.held.all()
+    lifted = env.task.plank_pose(env.physics)[0][:, 2].clone()
+    zero = torch.zeros(2, 6, dtype=torch.float64)
+    for _ in range(round(env.control_rate)):  # one second
+        for limb, output in zip(env.limbs, policy.outputs):
+            action = zero if output is None else output(zero, td[limb.name, keys.JOINT_POS].double(),
+                                                          td[limb.name, keys.JOINT_VEL].double())
+            td[keys.action(limb.name)] = action.float()
+        td = env.step(td)["next"]
+    sunk = lifted - env.task.plank_pose(env.physics)[0][:, 2]
+    print(f"{robot}: the held plank sank {sunk.tolist()} m in 1 s")
+    assert env.task.grasp.held.all()
+    assert (sunk.abs() < 0.02).all(), sunk
+    env.close()
+
+
 def test_one_env_of_a_batch_matches_a_batch_of_one_through_a_grasp():
     """Welds switch per simulation: simulation 0 of 8 grasps exactly as a batch of 1 does."""
     robots = {"left": "generic3", "right": "generic3"}

@@ -39,6 +39,11 @@ def test_robot_compiles_and_matches_config(name):
     for act in range(model.nu):
         joint = next(j for j in config.joints if j.name == model.joint(model.actuator_trnid[act, 0]).name)
         np.testing.assert_allclose(model.actuator_ctrlrange[act], [-joint.max_velocity, joint.max_velocity])
+        # The gear picks the DoF: a free joint's last 3 and a ball joint's are rotations.
+        dof = int(np.flatnonzero(model.actuator_gear[act])[0])
+        rotation = (joint.type == "free" and dof >= 3) or joint.type == "ball"
+        kv = config.actuation.angular_kv if rotation else config.actuation.kv
+        assert model.actuator_gainprm[act, 0] == pytest.approx(kv)
     assert model.site(EFFECTOR_SITE).id >= 0
 
 
@@ -107,6 +112,7 @@ def _raw(name):
         (lambda d: d.update(reach=-1), "reach"),
         (lambda d: d.update(colour="red"), "colour"),
         (lambda d: d["effector"].update(type="laser"), "effector.type"),
+        (lambda d: d["actuation"].update(angular_kv=0), "actuation.angular_kv"),
     ],
 )
 def test_malformed_config_names_file_and_field(tmp_path, edit, field):
