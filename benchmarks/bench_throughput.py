@@ -157,8 +157,9 @@ def main(argv: list[str] | None = None) -> None:
     print("\n| measure | value | note |\n|---|---|---|")
     for name, value, note in rows:
         print(f"| {name} | {value:,.0f} | {note} |")
-    print(f"\nmachine: {os.cpu_count()} cores, torch threads 1 (but the as-shipped stock run), batch {args.batch}, "
-          f"our PPO {args.frames} frames, stock PPO {args.baseline_frames} frames")
+    print(f"\nmachine: {os.cpu_count()} cores, torch threads 1 (but the as-shipped stock run and our PPO's update, "
+          f"which has ppo.update_threads 2 as in training), batch {args.batch}, our PPO {args.frames} frames, "
+          f"stock PPO {args.baseline_frames} frames")
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ task:
 env:
   batch_size: 256
 ppo:
-  total_frames: 327680        # 20 batches of 16384 frames per original run (the paper: millions)
+  total_frames: 4915200       # 300 batches of 16384 frames per original run: at 327680 no row learned the raise
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
