@@ -2,6 +2,12 @@
 # Dual-Arm Raise Plank, paper Table 3: HCL original, HCL, 100%.
 defaults:
   - override /mode: hcl
+ppo:
+  # Less exploration noise: at the networks' own start (-0.5) the HCL original kept the plank near
+  # the goal 10.95 steps of 2,000 at 4.9M frames, at -1.5 224.12 (results/dual_arm/README.md).
+  # Probably because the HCL's twist, noise included, reaches the effector directly, where an
+  # arm's servos and inertia smooth it (not checked).
+  init_log_std: -1.5
 row:
   name: hcl_original
   order: 0
