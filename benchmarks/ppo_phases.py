@@ -37,8 +37,8 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None) -> 
         update_threads: ``ppo.update_threads``; None: the env's physics threads, as in training.
     """
     env = make_tennis_env(batch)
-    frames_per_batch = table1_ppo_settings(1).frames_per_batch
     threads = env.physics.nthread if update_threads is None else update_threads
+    frames_per_batch = table1_ppo_settings(1, threads).frames_per_batch
     cfg = table1_ppo_settings((batches + 1) * frames_per_batch, threads)
     policy = make_mode_policy(UNNMode(), env, cfg.frames_per_batch)
     critic = make_value_network(env, cfg.critic_hidden)

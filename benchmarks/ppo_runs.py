@@ -38,7 +38,7 @@ from unn_rl.run_logging import make_run_logger
 TABLE1_CONFIG = os.path.join(CONF_DIR, "experiment", "tennis_table1.yaml")
 
 
-def table1_ppo_settings(frames: int, update_threads: int = 2) -> PPOConfig:
+def table1_ppo_settings(frames: int, update_threads: int) -> PPOConfig:
     """The Table 1 experiment's PPO section, with another frame budget.
 
     Args:
