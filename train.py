@@ -94,7 +94,7 @@ def main(cfg: DictConfig) -> None:
         settings = check_config(cfg)
         torch.set_num_threads(settings.run.torch_threads)
         torch.manual_seed(settings.env.seed)
-        env = make_env(settings, settings.env.batch_size, settings.env.seed)
+        env = make_env(settings, settings.env.batch_size, settings.env.seed, training=True)
         policy = make_mode_policy(settings.mode, env, settings.ppo.frames_per_batch)
     except (ConfigError, FileNotFoundError, ValueError) as exc:
         raise SystemExit(f"error: {exc}") from None  # the message, without a traceback
@@ -116,7 +116,8 @@ def main(cfg: DictConfig) -> None:
         logger = make_run_logger(run_dir, settings.logger, exp_name=os.path.basename(os.path.abspath(run_dir)),
                                  config=config)
         try:
-            factories = [functools.partial(make_env, settings, settings.env.batch_size, settings.env.seed + 7919 * (i + 1))
+            factories = [functools.partial(make_env, settings, settings.env.batch_size, settings.env.seed + 7919 * (i + 1),
+                                           training=True)
                          for i in range(ppo.collector_workers)]
             result = train(env, policy.actor, critic, policy.stage, policy.trainable, ppo, run_dir, logger,
                            resume=settings.run.resume, batch_transform=policy.batch_transform,

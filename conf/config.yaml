@@ -35,6 +35,7 @@ env:                          # unn_rl.envs.unn_env.UNNEnv
   substeps: 4                 # physics steps per policy step
   nthread: 2                  # threads stepping the physics
   seed: 0                     # also seeds the networks' initialisation
+  stagger_episodes: true      # training's first episodes end at random steps, so no batch holds one episode phase only
 
 eval:                         # deterministic policy, after training
   episodes: 100

@@ -7,6 +7,12 @@ are reported under ``("info", name)``. Finished simulations are reset alone (Tor
 follows the same trajectory whatever the batch size. A simulation whose state diverges (NaN or
 infinite values) is reset and its episode marked truncated; ``("info", "diverged")`` counts it.
 
+With ``stagger=True`` (training), a full reset gives each simulation's first episode a random
+share of the time limit, so that later episodes too reach it in different steps: where episodes
+end only at the time limit, a batch of a few dozen steps would otherwise hold one and the same
+phase of the episode (the approach, the grasp, the lift, ...) for every simulation, and PPO's
+critic and policy would be fit to each phase in turn.
+
 Actions are checked before they reach MuJoCo: a missing key, a wrong shape, a non-floating dtype,
 another device or a NaN / infinite value raises :class:`ActionError` naming the key and the
 problem; values outside [-1, 1] are clipped and ``("info", "clipped_actions")`` counts them.
@@ -42,9 +48,13 @@ class UNNEnv(EnvBase):
         substeps: physics steps per policy step (control period = substeps * timestep).
         nthread: threads stepping the physics.
         seed: base seed; simulation ``i`` draws from ``numpy.random.default_rng([seed, i])``.
+        stagger: on a full reset, start simulation ``i``'s step count at a number drawn uniformly
+            from [0, time_limit) by ``numpy.random.default_rng([seed, i, 1])``, so its first
+            episode is cut short by that many steps (its initial state is unchanged).
     """
 
-    def __init__(self, task: Task, batch_size: int = 16, substeps: int = 4, nthread: int = 2, seed: int = 0):
+    def __init__(self, task: Task, batch_size: int = 16, substeps: int = 4, nthread: int = 2, seed: int = 0,
+                 stagger: bool = False):
         super().__init__(batch_size=torch.Size([batch_size]), device="cpu")
         self.task = task
         arena, robots = task.build_arena()
@@ -53,6 +63,7 @@ class UNNEnv(EnvBase):
         self.physics = BatchedPhysics(self.model, batch_size, substeps=substeps, nthread=nthread)
         task.bind(self.model, self.limbs, batch_size)
         self.control_rate = 1.0 / (substeps * self.model.opt.timestep)
+        self.stagger = stagger
         self._step_count = np.zeros(batch_size, dtype=np.int64)
         self._ctrl = np.zeros((batch_size, self.model.nu))
         self._make_specs()
@@ -109,11 +120,12 @@ class UNNEnv(EnvBase):
         return out
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
-        if tensordict is not None and "_reset" in tensordict.keys():
-            ids = np.flatnonzero(tensordict["_reset"].reshape(-1).numpy())
-        else:
-            ids = np.arange(self.batch_size[0])
+        partial = tensordict is not None and "_reset" in tensordict.keys()
+        ids = np.flatnonzero(tensordict["_reset"].reshape(-1).numpy()) if partial else np.arange(self.batch_size[0])
         self._start_episodes(ids)
+        if self.stagger and not partial:
+            self._step_count[:] = [np.random.default_rng([self._seed, i, 1]).integers(self.task.time_limit)
+                                   for i in ids]
         out = self._observe()
         zeros = torch.zeros((*self.batch_size, 1))
         out[INFO] = {name: zeros.clone() for name in self.observation_spec[INFO].keys()}

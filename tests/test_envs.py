@@ -53,6 +53,35 @@ def test_one_env_of_a_batch_matches_a_batch_of_one(task):
     big.close(), small.close()
 
 
+def _episode_ends(env, steps):
+    """The first observation, and for each simulation the steps at which its episodes ended (zero actions)."""
+    td = env.reset()
+    first_obs = td["task_obs"].clone()
+    ends = [[] for _ in range(env.batch_size[0])]
+    for step in range(1, steps + 1):
+        td["arm", "action"] = torch.zeros(env.action_spec["arm", "action"].shape)
+        out, td = env.step_and_maybe_reset(td)
+        for i in np.flatnonzero(out["next", "done"].reshape(-1).numpy()):
+            ends[i].append(step)
+    return first_obs, ends
+
+
+def test_stagger_spreads_the_first_episode_ends_and_keeps_later_ones_whole():
+    """Reacher episodes end only at the time limit: unstaggered, every simulation ends in the same step."""
+    robot = {"arm": load_robot_config("generic2")}
+    plain = UNNEnv(Reacher(robot, time_limit=20), batch_size=16, seed=3)
+    staggered = UNNEnv(Reacher(robot, time_limit=20), batch_size=16, seed=3, stagger=True)
+    plain_obs, plain_ends = _episode_ends(plain, 45)
+    assert plain_ends == [[20, 40]] * 16
+    staggered_obs, ends = _episode_ends(staggered, 45)
+    firsts = [e[0] for e in ends]
+    assert all(1 <= first <= 20 for first in firsts) and len(set(firsts)) >= 8
+    assert all(e[1:] == list(range(e[0] + 20, 46, 20)) for e in ends)
+    # The stagger cuts episodes short without changing where they start.
+    assert torch.equal(plain_obs, staggered_obs)
+    plain.close(), staggered.close()
+
+
 def _still_paddle_tennis(**serve):
     task = Tennis({"arm": load_robot_config("hcl")}, gravity=0.0, serve_elevation=(0, 0), serve_azimuth=(0, 0),
                   serve_speed=(2.0, 2.0), time_limit=200, **serve)

@@ -216,6 +216,7 @@ class EnvConfig:
     substeps: int = 4
     nthread: int = 2
     seed: int = 0
+    stagger_episodes: bool = True  # the training env's first episodes end at random steps (UNNEnv's stagger)
 
     def __post_init__(self):
         check_at_least_one(self, ("batch_size", "substeps", "nthread"))

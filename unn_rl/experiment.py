@@ -112,7 +112,8 @@ def make_task(settings: Settings) -> Task:
         raise ConfigError(f"invalid config task: {exc}") from None
 
 
-def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | None = None) -> UNNEnv:
+def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | None = None,
+             training: bool = False) -> UNNEnv:
     """A batched env of the configured task.
 
     Args:
@@ -120,6 +121,8 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
         batch_size: number of simulations.
         seed: the env's base seed.
         time_limit: episode length in policy steps; the task's own (``task.time_limit``) when None.
+        training: a training env, whose first episodes are staggered when ``env.stagger_episodes``
+            is set; test envs always run whole episodes.
 
     Returns:
         The env.
@@ -128,4 +131,5 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
     task = make_task(settings)
     if time_limit is not None:
         task.time_limit = int(time_limit)
-    return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed)
+    return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed,
+                  stagger=training and env.stagger_episodes)
