@@ -2,14 +2,17 @@
 import numpy as np
 import pytest
 import torch
+from hydra import compose, initialize_config_dir
 from torchrl.envs.utils import check_env_specs
 
 from unn_rl import keys
+from unn_rl.conf import CONF_DIR
 from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.reacher import Reacher
 from unn_rl.envs.tasks.tennis import Tennis
 from unn_rl.envs.unn_env import INFO, UNNEnv
+from unn_rl.experiment import check_config, make_env
 
 KINDS = {name: load_robot_config(name).kind for name in available_robots()}
 PAIRINGS = [(Reacher, n) for n, k in KINDS.items() if k in ("arm", "leg")] + \
@@ -126,3 +129,14 @@ def test_diverged_simulation_is_reset_and_counted_others_keep_going():
     assert out["next", "truncated"].reshape(-1).tolist()[2] and not out["next", "terminated"].reshape(-1)[2]
     assert torch.isfinite(out["next", "arm", "joint_pos"]).all() and np.isfinite(env.physics.state).all()
     env.close()
+
+
+@pytest.mark.parametrize("override, staggered", [([], True), (["env.stagger_episodes=false"], False)])
+def test_only_training_envs_are_staggered(override, staggered):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["env.batch_size=2", *override])
+    cfg.run_dir = "unused"
+    settings = check_config(cfg)
+    training, test = make_env(settings, 2, 0, training=True), make_env(settings, 2, 0)
+    assert (training.stagger, test.stagger) == (staggered, False)
+    training.close(), test.close()
