@@ -49,7 +49,7 @@ def run_evaluation(settings: Settings, policy: ModePolicy, path: str) -> dict:
     """Evaluates the policy on its own env (``eval.seed``) and writes the figures as JSON."""
     env = make_env(settings, settings.eval.batch_size, settings.eval.seed, settings.eval.time_limit)
     try:
-        evaluation = evaluate(env, policy.actor, settings.eval.episodes)
+        evaluation = evaluate(env, policy.actor, settings.eval.episodes, deterministic=settings.eval.deterministic)
     finally:
         env.close()
     with open(path, "w") as f:

@@ -37,10 +37,11 @@ env:                          # unn_rl.envs.unn_env.UNNEnv
   seed: 0                     # also seeds the networks' initialisation
   stagger_episodes: true      # training's first episodes end at random steps, so no batch holds one episode phase only
 
-eval:                         # deterministic policy, after training
+eval:                         # after training
   episodes: 100
   batch_size: 50
   seed: 1000                  # other episodes than training's
+  deterministic: true         # the trained stage acts at its mode; false: it samples, as in training
   video: true                 # rollout.gif: simulation 0, deterministic actions (OSMesa without a GPU)
   video_steps: 250            # policy steps filmed (5 s at 50 Hz)
   time_limit: null            # test episodes' length in policy steps; null: task.time_limit

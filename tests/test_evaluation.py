@@ -1,9 +1,11 @@
 """The evaluator: every simulation's first episodes count, not the first episodes to end."""
+import pytest
 import torch
 from tensordict import TensorDict
 from tensordict.nn import TensorDictModule
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
-from torchrl.envs import EnvBase
+from torchrl.envs import EnvBase, ExplorationType
+from torchrl.envs.utils import exploration_type
 
 from unn_rl import keys
 from unn_rl.envs.unn_env import INFO
@@ -60,3 +62,17 @@ def test_every_simulation_contributes_its_first_episodes():
     result = evaluate(env, policy, episodes=6)
     assert result["length"] == [2, 10, 2, 10, 2, 10]
     assert result["episodes"] == 6
+
+
+@pytest.mark.parametrize("deterministic, expected", [(True, ExplorationType.DETERMINISTIC),
+                                                     (False, ExplorationType.RANDOM)])
+def test_the_policy_acts_at_its_mode_or_samples(deterministic, expected):
+    seen = []
+
+    def record(td_obs):
+        seen.append(exploration_type())
+        return _still(td_obs)
+
+    result = evaluate(FixedLengthEpisodes([2, 2]), TensorDictModule(record, in_keys=["obs"], out_keys=["action"]),
+                      episodes=2, deterministic=deterministic)
+    assert set(seen) == {expected} and result["deterministic"] is deterministic

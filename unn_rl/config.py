@@ -229,6 +229,7 @@ class EvalConfig:
     episodes: int = 100
     batch_size: int = 64
     seed: int = 1000
+    deterministic: bool = True  # False: the trained stage samples its actions, as in training
     video: bool = True
     video_steps: int = 250
     time_limit: int | None = None  # test episodes' length; None: the task's own time_limit

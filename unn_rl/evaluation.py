@@ -1,4 +1,4 @@
-"""Evaluation: a policy's task metrics over N episodes, deterministic actions."""
+"""Evaluation: a policy's task metrics over N episodes, deterministic actions by default."""
 from __future__ import annotations
 
 import math
@@ -19,9 +19,9 @@ def mean_or_nan(values: Sequence[float]) -> float:
     return float(np.mean(values)) if len(values) else float("nan")
 
 
-def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names: Sequence[str] | None = None
-             ) -> dict[str, Any]:
-    """Runs ``policy`` deterministically for ``episodes`` episodes spread evenly over the batch.
+def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names: Sequence[str] | None = None,
+             deterministic: bool = True) -> dict[str, Any]:
+    """Runs ``policy`` for ``episodes`` episodes spread evenly over the batch.
 
     Each simulation contributes its first ``ceil(episodes / batch)`` episodes, taken round by round
     (every simulation's first, then every one's second...) in simulation order up to
@@ -33,9 +33,11 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
         policy: the pipeline (its trained stage, if any, runs at its deterministic sample).
         episodes: how many episodes to collect.
         metric_names: ``("info", name)`` entries to sum per episode; all of the env's when None.
+        deterministic: the trained stage acts at its distribution's mode; False: it samples, as
+            in training.
 
     Returns:
-        ``episodes``; per episode ``return``, ``length``, ``sum`` (each metric summed over the
+        ``episodes``, ``deterministic``; per episode ``return``, ``length``, ``sum`` (each metric summed over the
         episode) and ``final`` (each metric at the episode's last step); and ``mean``, the mean of
         each of those (``return``, ``length``, ``sum/<metric>``, ``final/<metric>``).
     """
@@ -47,7 +49,8 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
     ret, length = torch.zeros(n), torch.zeros(n, dtype=torch.long)
     sums = {name: torch.zeros(n) for name in names}
     finished: list[list[dict]] = [[] for _ in range(n)]  # each simulation's episodes, in order
-    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+    exploration = ExplorationType.DETERMINISTIC if deterministic else ExplorationType.RANDOM
+    with torch.no_grad(), set_exploration_type(exploration):
         td = env.reset()
         while any(len(f) < w for f, w in zip(finished, wanted)):
             td, root = env.step_and_maybe_reset(policy(td))
@@ -73,4 +76,4 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
     mean = {"return": mean_or_nan(out["return"]), "length": mean_or_nan(out["length"])}
     for kind in ("sum", "final"):
         mean.update({f"{kind}/{name}": mean_or_nan(values) for name, values in out[kind].items()})
-    return {"episodes": len(taken), **out, "mean": mean}
+    return {"episodes": len(taken), "deterministic": deterministic, **out, "mean": mean}
