@@ -36,11 +36,11 @@ def test_wrong_robot_for_task_is_refused():
         Tennis({"left": load_robot_config("kuka")})
 
 
-@pytest.mark.parametrize("task", [Reacher, Tennis])
-def test_one_env_of_a_batch_matches_a_batch_of_one(task):
+@pytest.mark.parametrize("task, stagger", [(Reacher, False), (Tennis, False), (Reacher, True)])
+def test_one_env_of_a_batch_matches_a_batch_of_one(task, stagger):
     """Same seed and actions: simulation 0 of 16 follows exactly the trajectory of a batch of 1."""
-    big = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=16, seed=7)
-    small = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=1, seed=7, nthread=0)
+    big = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=16, seed=7, stagger=stagger)
+    small = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=1, seed=7, nthread=0, stagger=stagger)
     generator = torch.Generator().manual_seed(0)
     td_big, td_small = big.reset(), small.reset()
     episodes = 0
