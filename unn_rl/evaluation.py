@@ -30,16 +30,17 @@ def evaluate(env: EnvBase, policy: TensorDictModule, episodes: int, metric_names
 
     Args:
         env: the batched env (reset here).
-        policy: the pipeline (its trained stage, if any, runs at its deterministic sample).
+        policy: the pipeline (``deterministic`` says how its trained stage, if any, acts).
         episodes: how many episodes to collect.
         metric_names: ``("info", name)`` entries to sum per episode; all of the env's when None.
         deterministic: the trained stage acts at its distribution's mode; False: it samples, as
             in training.
 
     Returns:
-        ``episodes``, ``deterministic``; per episode ``return``, ``length``, ``sum`` (each metric summed over the
-        episode) and ``final`` (each metric at the episode's last step); and ``mean``, the mean of
-        each of those (``return``, ``length``, ``sum/<metric>``, ``final/<metric>``).
+        ``episodes`` and ``deterministic``; per episode ``return``, ``length``, ``sum`` (each
+        metric summed over the episode) and ``final`` (each metric at the episode's last step);
+        and ``mean``, the mean of each of those (``return``, ``length``, ``sum/<metric>``,
+        ``final/<metric>``).
     """
     names = list(metric_names) if metric_names is not None else list(env.observation_spec[INFO].keys())
     n = env.batch_size[0]
