@@ -130,10 +130,24 @@ class HCLMode:
 
     Attributes:
         robot: the virtual robot's config, put on every limb of the task.
+        tracking_weight: weight of Eq. 15's command tracking added to the task reward; 0 trains
+            on the task reward alone. The virtual effectors obey any command they can, so a
+            command they cannot carry out (two effectors holding one object pulling it apart)
+            costs nothing there, but moves the object on arms; tracking makes it cost.
+        alpha: Eq. 15's normalisation, 1/m.
+        angular_weight: metres per radian in Eq. 15's pose distance.
     """
 
     name: str = "hcl"
     robot: str = "hcl"
+    tracking_weight: float = 0.0
+    alpha: float = 50.0
+    angular_weight: float = 0.25
+
+    def __post_init__(self):
+        check_field(self.alpha > 0, "alpha", f"must be > 0, got {self.alpha}")
+        for name in ("tracking_weight", "angular_weight"):
+            check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
 
 
 @dataclasses.dataclass
@@ -342,9 +356,12 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
         task = make_task_network(len(limbs), env.task.task_obs_dim)
-        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE)
+        tracking = getattr(mode, "tracking_weight", 0.0) > 0
+        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE, keep_intermediate=tracking)
+        transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
+                                          env_reward_weight=1.0) if tracking else None)
         stored = [StoredStage(task_file, task, task_module_contract(env), "task")]
-        return ModePolicy(actor, keys.TASK_STAGE, list(task.parameters()), stored)
+        return ModePolicy(actor, keys.TASK_STAGE, list(task.parameters()), stored, batch_transform=transform)
 
     task = load_module(mode.task_module, task_module_contract(env))
     if isinstance(mode, UNNTransferMode):

@@ -269,7 +269,6 @@ def train(
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     episodes = EpisodeTracker(n_sims)
-    info_names = list(env.observation_spec[INFO].keys()) if INFO in env.observation_spec.keys() else []
     last_return = float("nan")
     start_frames, t_process = frames, time.perf_counter()
 
@@ -319,7 +318,9 @@ def train(
                 "frames_per_s": round(data.numel() / (now - t_batch), 2),
                 "episode_return": mean_or_nan(returns), "episode_length": mean_or_nan(lengths), "episodes": len(returns),
                 "lr": lr,
-                **{f"info/{name}": data["next", INFO, name].float().mean().item() for name in info_names},
+                # The batch's, not the env spec's: a batch transform may add its own (tracking).
+                **{f"info/{name}": value.float().mean().item()
+                   for name, value in data["next"].get(INFO, {}).items()},
                 **{f"loss/{name}": mean_or_nan(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
             }
             logger.log(row)

@@ -6,7 +6,8 @@ robot reached at t+1. ``d`` is the position distance plus ``angular_weight`` (m/
 rotation angle between the two orientations. The reward depends only on how well the robot
 modules follow the task module, not on the task's own reward. Residual recovery uses it alone;
 the Reacher primitive adds it, weighted, to Eq. 6 so that an output module learns from every step
-how well it realised the command it was given.
+how well it realised the command it was given, and a task module on the HCL virtual robot
+(``mode=hcl``, ``tracking_weight``) from how much of its command the virtual effectors carried out.
 """
 from __future__ import annotations
 
@@ -16,8 +17,10 @@ import torch
 from tensordict import TensorDictBase
 
 from unn_rl import keys
-from unn_rl.envs.unn_env import UNNEnv
+from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.modules.rotations import matrix_to_rotvec, rotvec_to_matrix
+
+TRACKING = "tracking"  # the info key of Eq. 15's value, unweighted
 
 
 def make_residual_reward(
@@ -37,7 +40,8 @@ def make_residual_reward(
         pipeline with ``keep_intermediate=True``) returning it with the residual reward.
     """
     dt = 1.0 / env.control_rate
-    chains = {limb.name: limb.chain for limb in env.limbs}
+    # A mobile base has no effector to track.
+    chains = {limb.name: limb.chain for limb in env.limbs if not limb.is_base}
 
     def residual(data: TensorDictBase) -> TensorDictBase:
         distances = []
@@ -53,6 +57,7 @@ def make_residual_reward(
         residual_reward = torch.exp(-alpha * torch.stack(distances, -1).mean(-1)).unsqueeze(-1)
         reward = env_reward_weight * data["next", "reward"] + weight * residual_reward
         data["next", "reward"] = reward.to(data["next", "reward"].dtype)
+        data["next", INFO, TRACKING] = residual_reward.to(torch.float32)  # logged beside the task's terms
         return data
 
     return residual

@@ -2,3 +2,6 @@
 # Every limb of the task gets the virtual robot named here, whatever `robot` says.
 name: hcl
 robot: hcl
+tracking_weight: 0.0          # Eq. 15 tracking of the task module's own commands, added to the task reward
+alpha: 50.0                   # 1/m
+angular_weight: 0.25          # m per radian
