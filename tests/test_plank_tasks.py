@@ -13,6 +13,7 @@ from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.cooperative_plank import CooperativeMovePlank, DualArmRaisePlank
 from unn_rl.envs.tasks.raise_plank import RaisePlank
 from unn_rl.envs.unn_env import INFO, UNNEnv
+from unn_rl.recovery import TRACKING, make_residual_reward
 
 # Every robot that fits a plank task's limbs (arms and the HCL effector), in every pairing.
 FITTING = [name for name in available_robots() if load_robot_config(name).kind in ("arm", "virtual")]
@@ -135,6 +136,37 @@ def test_held_plank_sinks_little_under_a_zero_command(robot):
     print(f"{robot}: the held plank sank {sunk.tolist()} m in 1 s")
     assert env.task.grasp.held.all()
     assert (sunk.abs() < 0.02).all(), sunk
+    env.close()
+
+
+def test_hcl_tracking_makes_pulling_a_held_plank_apart_cost():
+    """Eq. 15 on the HCL: held, a lift is carried out (tracking near 1), a pull apart is not.
+
+    Without tracking, a command the welded effectors cannot carry out costs the HCL nothing.
+    """
+    env = UNNEnv(_task(DualArmRaisePlank, {"left": "hcl", "right": "hcl"}), batch_size=2, seed=3)
+    policy = ScriptedGrasp(env, _grasp_points, env.task.goal.numpy() - env.task.plank_start, face_down=False)
+    tracking = make_residual_reward(env, alpha=50.0, angular_weight=0.25, weight=1.0, env_reward_weight=0.0)
+    td = env.reset()
+    for _ in range(250):
+        td = env.step(policy(td))["next"]
+    assert env.task.grasp.held.all()
+    speed = 0.1  # normalised: 0.2 m/s
+    commands = {"lift": {"left": [0, 0, speed], "right": [0, 0, speed]},
+                "pull apart": {"left": [0, speed, 0], "right": [0, -speed, 0]}}  # left is at +y
+    scores = {}
+    for name, linear in commands.items():
+        steps = []
+        for _ in range(10):
+            for limb in ("left", "right"):
+                td[keys.command(limb)] = torch.tensor([linear[limb] + [0.0] * 3]).expand(2, 6).float()
+                td[keys.action(limb)] = td[keys.command(limb)]  # the HCL's action is its command
+            td = env.step(td)
+            steps.append(tracking(td.clone())["next", INFO, TRACKING])
+            td = td["next"]
+        scores[name] = torch.cat(steps).mean().item()
+    print(f"tracking while held: {scores}")
+    assert scores["lift"] > 0.95 and scores["pull apart"] < scores["lift"] - 0.1, scores
     env.close()
 
 
