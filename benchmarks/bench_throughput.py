@@ -25,15 +25,7 @@ import numpy as np
 import torch
 from mujoco import rollout
 
-from benchmarks.ppo_runs import stock_torchrl_ppo, tennis_unn_ppo
-from unn_rl.envs.robot_config import load_robot_config
-from unn_rl.envs.tasks.tennis import Tennis
-from unn_rl.envs.unn_env import UNNEnv
-
-
-def make_tennis_env(batch: int, robot: str = "kuka", nthread: int = 2) -> UNNEnv:
-    """The Tennis env of the Table 1 runs."""
-    return UNNEnv(Tennis({"arm": load_robot_config(robot)}), batch_size=batch, substeps=4, nthread=nthread)
+from benchmarks.ppo_runs import make_tennis_env, stock_torchrl_ppo, tennis_unn_ppo
 
 
 def raw_loop(model: mujoco.MjModel, batch: int, steps: int) -> float:

@@ -22,8 +22,7 @@ from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 
-from benchmarks.bench_throughput import make_tennis_env
-from benchmarks.ppo_runs import table1_ppo_settings
+from benchmarks.ppo_runs import make_tennis_env, table1_ppo_settings
 from unn_rl.modes import UNNMode, make_mode_policy
 from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_threads
 

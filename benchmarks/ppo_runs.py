@@ -50,9 +50,14 @@ def table1_ppo_settings(frames: int, update_threads: int) -> PPOConfig:
     return load_section("ppo", {**section, "total_frames": frames, "update_threads": update_threads}, PPOConfig)
 
 
+def make_tennis_env(batch: int, robot: str = "kuka", nthread: int = 2) -> UNNEnv:
+    """The Tennis env of the Table 1 runs."""
+    return UNNEnv(Tennis({"arm": load_robot_config(robot)}), batch_size=batch, substeps=4, nthread=nthread)
+
+
 def tennis_unn_ppo(frames: int, batch: int) -> dict:
     """Trains the Tennis UNN for ``frames`` frames; returns frames/s (collection plus optimisation)."""
-    env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=batch, substeps=4, nthread=2)
+    env = make_tennis_env(batch)
     ppo = table1_ppo_settings(frames, env.physics.nthread)
     policy = make_mode_policy(UNNMode(), env, ppo.frames_per_batch)
     critic = make_value_network(env, ppo.critic_hidden)
