@@ -176,6 +176,7 @@ def tennis_runs(tmp_path_factory):
                 os.path.join(modules, f"{robot}_output.unnmod"))
     runs["unn"] = run("unn", *tennis, "mode=unn", "robot=kuka", f"mode.output_modules={modules}")
     runs["hcl"] = run("hcl", *tennis, "mode=hcl")
+    runs["hcl_tracking"] = run("hcl_tracking", *tennis, "mode=hcl", "mode.tracking_weight=0.5")
     runs["ppo"] = run("ppo", *tennis, "mode=ppo", "robot=kuka")
     task_module = runs["unn"] / "modules" / "tennis_task.unnmod"
     runs["unn_transfer"] = run("unn_transfer", *tennis, "mode=unn_transfer", "robot=generic3",
@@ -220,6 +221,13 @@ def test_residual_recovery_logs_the_residual_reward(tennis_runs):
     returns = [float(r["episode_return"]) for r in rows if r["episode_return"] not in ("", "nan")]
     # Eq. 15 lies in (0, 1] per step, while a 10-step Tennis episode returns whole bounces.
     assert returns and all(0 < r <= 10 for r in returns)
+    assert all(0 < float(r["info/tracking"]) <= 1 for r in rows)
+
+
+def test_hcl_logs_its_tracking_term_only_when_weighted(tennis_runs):
+    tracked = _rows(tennis_runs["hcl_tracking"] / "progress.csv")
+    assert tracked and all(0 < float(r["info/tracking"]) <= 1 for r in tracked)
+    assert "info/tracking" not in _rows(tennis_runs["hcl"] / "progress.csv")[0]
 
 
 @pytest.mark.parametrize("override, named", [
