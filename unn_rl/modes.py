@@ -316,13 +316,15 @@ def _frames(fraction: float, original: int, frames_per_batch: int) -> int:
     return frames_per_batch * math.ceil(fraction * original / frames_per_batch) if fraction > 0 else 0
 
 
-def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
+def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate: bool = False) -> ModePolicy:
     """The actor and what a mode trains and stores, over the env's limbs.
 
     Args:
         mode: one of the mode dataclasses of :data:`MODES`.
         env: the env the mode runs on.
         frames_per_batch: PPO's batch, to round a transfer's budget to whole batches.
+        keep_intermediate: a three-stage pipeline keeps its effector states and commands in its
+            output (diagnostics; the modes that need them keep them anyway).
     """
     task_file = f"{env.task.name}_task.unnmod"
     if isinstance(mode, PrimitiveMode):
@@ -330,7 +332,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
         (limb,) = limbs
         task = make_transparent_task_module(limb.limb, mode.linear_gain, mode.angular_gain)
         tracking = mode.tracking_weight > 0
-        actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=tracking)
+        actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=tracking or keep_intermediate)
         transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
                                           env_reward_weight=1.0) if tracking else None)
         return ModePolicy(actor, keys.OUTPUT_STAGE, list(limb.output.parameters()), _stored_outputs(env, limbs),
@@ -357,7 +359,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
         task = make_task_network(len(limbs), env.task.task_obs_dim)
         tracking = getattr(mode, "tracking_weight", 0.0) > 0
-        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE, keep_intermediate=tracking)
+        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE, keep_intermediate=tracking or keep_intermediate)
         transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
                                           env_reward_weight=1.0) if tracking else None)
         stored = [StoredStage(task_file, task, task_module_contract(env), "task")]
@@ -369,7 +371,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
         trained = keys.OUTPUT_STAGE if mode.finetune_fraction > 0 else None
         if trained and any(limb.is_virtual for limb in env.limbs):
             raise ValueError("the HCL virtual robot's identity modules have nothing to fine-tune; use fraction 0")
-        actor = make_unn_pipeline(limbs, task, trained=trained)
+        actor = make_unn_pipeline(limbs, task, trained=trained, keep_intermediate=keep_intermediate)
         trainable = [p for m in limbs if isinstance(m.output, GaussianMLP) for p in m.output.parameters()]
         return ModePolicy(actor, trained or keys.OUTPUT_STAGE, trainable if trained else [],
                           _stored_outputs(env, limbs) if trained else [],
@@ -378,7 +380,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int) -> ModePolicy:
 
     limbs = [make_limb_modules(limb, prior=mode.output_prior) for limb in env.limbs]  # recovery: fresh modules
     residual = mode.name == "recovery_residual"
-    actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=residual)
+    actor = make_unn_pipeline(limbs, task, trained=keys.OUTPUT_STAGE, keep_intermediate=residual or keep_intermediate)
     trainable = [p for m in limbs for p in m.output.parameters()]
     transform = make_residual_reward(env, mode.alpha, mode.angular_weight) if residual else None
     return ModePolicy(actor, keys.OUTPUT_STAGE, trainable, _stored_outputs(env, limbs), batch_transform=transform)

@@ -1,0 +1,102 @@
+"""How much of a UNN policy's effector commands its robot carries out, window by window of an episode.
+
+A task module that works on one robot and not on another often asks for motions the first robot
+carried out and the second does not (or the other way round: commands the first could ignore).
+This runs a run's policy, as ``train.py`` would build it from the same overrides (a transfer row
+with ``mode.task_module=...`` runs a stored task module zero-shot), for ``--steps`` steps of a
+batch of test episodes at the mode, and prints one Markdown row per window of steps: the mean
+commanded linear effector speed, the speed the effector reached at the next step, the norm of
+their difference, Eq. 15's tracking value (:mod:`unn_rl.recovery`, alpha 50/m, 0.25 m/rad), and
+the mean of each of the task's reward terms and metrics.
+
+Usage::
+
+    python -m unn_rl.command_tracking experiment=dual_arm_table3 +row=dual_arm/hcl_bb_0 robot=berkeley_blue \\
+        mode.task_module=RUN/modules/dual_arm_raise_plank_task.unnmod [--steps 500 --batch 20 --windows 0,50,150,300]
+"""
+from __future__ import annotations
+
+import argparse
+import tempfile
+
+import torch
+from hydra import compose, initialize_config_dir
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import open_dict
+from torchrl.envs import ExplorationType, set_exploration_type
+
+from unn_rl import keys
+from unn_rl.conf import CONF_DIR
+from unn_rl.envs.unn_env import INFO
+from unn_rl.experiment import check_config, make_env
+from unn_rl.modes import make_mode_policy
+from unn_rl.recovery import TRACKING, make_residual_reward
+
+ALPHA, ANGULAR_WEIGHT = 50.0, 0.25
+
+
+def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000) -> str:
+    """The Markdown table described in the module docstring.
+
+    Args:
+        overrides: ``train.py`` overrides that build the policy.
+        steps: policy steps to run (episodes restart where they end).
+        batch: simulations.
+        windows: first step of each window; the last window runs to ``steps``.
+        seed: the env's seed (``eval.seed``'s default: the test episodes).
+
+    Returns:
+        The table, one row per window.
+    """
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=overrides, return_hydra_config=True)
+    HydraConfig.instance().set_config(cfg)  # resolves ${hydra:...} in the row configs
+    with open_dict(cfg), tempfile.TemporaryDirectory() as run_dir:
+        cfg.pop("hydra")
+        cfg.run_dir = run_dir
+        settings = check_config(cfg)
+    env = make_env(settings, batch, seed, time_limit=steps)
+    policy = make_mode_policy(settings.mode, env, settings.ppo.frames_per_batch, keep_intermediate=True)
+    tracking = make_residual_reward(env, ALPHA, ANGULAR_WEIGHT, weight=1.0)
+    effectors = [limb for limb in env.limbs if not limb.is_base]
+    dt = 1.0 / env.control_rate
+    per_step = []
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        td = env.reset()
+        for _ in range(steps):
+            td = policy.actor(td)
+            stepped, td = env.step_and_maybe_reset(td)
+            commanded = torch.stack([stepped[keys.command(limb.name)][..., :3] for limb in effectors])
+            commanded = commanded * keys.COMMAND_LINEAR_SCALE
+            # Over the step, as Eq. 15 measures it: the effector's displacement by forward kinematics.
+            reached = torch.stack([(limb.chain(stepped["next", *keys.joint_pos(limb.name)])[0]
+                                    - limb.chain(stepped[keys.joint_pos(limb.name)])[0]) / dt for limb in effectors])
+            figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
+                       "difference (m/s)": (commanded - reached).norm(dim=-1).mean(),
+                       "Eq. 15 tracking": tracking(stepped.clone())["next", INFO, TRACKING].mean()}
+            figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
+            per_step.append(figures)
+    env.close()
+    names = list(per_step[0])
+    bounds = [w for w in windows if w < steps] + [steps]
+    lines = ["| steps | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
+    for start, end in zip(bounds[:-1], bounds[1:]):
+        means = [torch.stack([row[n] for row in per_step[start:end]]).mean().item() for n in names]
+        lines.append(f"| {start}-{end} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("overrides", nargs="+", help="train.py overrides that build the policy")
+    parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--batch", type=int, default=20)
+    parser.add_argument("--windows", default="0,50,150,300", help="first step of each window")
+    args = parser.parse_args(argv)
+    torch.set_num_threads(1)
+    windows = [int(w) for w in args.windows.split(",")]
+    print(command_tracking(args.overrides, args.steps, args.batch, windows))
+
+
+if __name__ == "__main__":
+    main()
