@@ -97,3 +97,10 @@ def test_table_keeps_the_papers_share_when_our_original_scored_nothing():
     table = report.markdown_table([row("original", 800.0, None, [0.0, 0.0]), row("transfer", 200.0, "original", [5.0, 7.0])])
     transfer = table.splitlines()[-1]
     assert "| n/a (original 0) | 25% |" in transfer, transfer
+
+
+def test_each_training_reward_gets_its_own_curve_panel():
+    assert report._reward_panel({"name": "unn"}) == report.DEFAULT_FIGURE
+    assert report._reward_panel({"name": "hcl", "tracking_weight": 0.0}) == report.DEFAULT_FIGURE
+    assert report._reward_panel({"name": "hcl", "tracking_weight": 0.5}) == report.TRACKING_PANEL
+    assert report._reward_panel({"name": "recovery_residual"}) == report.REWARD_PANELS["recovery_residual"]

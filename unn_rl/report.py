@@ -9,7 +9,8 @@ row whose performance a transfer is compared with), ``eval.json`` (per-episode m
 the jobs of every seed.
 
 Curves are drawn one panel per reward: rows of mode ``recovery_residual`` were trained on Eq. 15,
-not on the task's reward, and get a panel of their own.
+not on the task's reward, and rows with a ``mode.tracking_weight`` on the task's reward plus Eq.
+15's tracking; each reward gets a panel of its own.
 
 Performance is the mean of the row's metric over every evaluation episode of every seed; its 95%
 interval is a two-level bootstrap (seeds resampled, then episodes within each seed), so it holds
@@ -33,6 +34,7 @@ ROW_FIELDS = ("name", "case", "config", "training", "metric", "paper", "kept_of"
 BOOTSTRAP_SAMPLES = 2000
 DEFAULT_FIGURE = "task reward"
 REWARD_PANELS = {"recovery_residual": "Eq. 15 residual reward"}
+TRACKING_PANEL = "task reward + Eq. 15 tracking"
 
 
 class ReportError(ValueError):
@@ -64,9 +66,16 @@ def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
     info_path = os.path.join(folder, "run_info.json")
     info = json.load(open(info_path)) if os.path.isfile(info_path) else {}
     return {"folder": folder, "row": row, "seed": config.get("env", {}).get("seed"),
-            "mode": config.get("mode", {}).get("name"),
+            "panel": _reward_panel(config.get("mode", {})),
             "episodes": np.asarray(evaluation[kind][name], dtype=np.float64), "info": info,
             "curve": _read_curve(os.path.join(folder, "progress.csv"))}
+
+
+def _reward_panel(mode: dict[str, Any]) -> str:
+    """The reward a job's curve is in: the task's, Eq. 15's, or the task's plus tracking."""
+    if mode.get("name") in REWARD_PANELS:
+        return REWARD_PANELS[mode["name"]]
+    return TRACKING_PANEL if (mode.get("tracking_weight") or 0) > 0 else DEFAULT_FIGURE
 
 
 def _read_curve(path: str) -> tuple[np.ndarray, np.ndarray] | None:
@@ -148,7 +157,7 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
 
     panels = collections.OrderedDict()
     for r in rows:
-        panels.setdefault(REWARD_PANELS.get(r["jobs"][0]["mode"], DEFAULT_FIGURE), []).append(r)
+        panels.setdefault(r["jobs"][0]["panel"], []).append(r)
     fig, axes = plt.subplots(1, len(panels), figsize=(8 * len(panels), 5), dpi=110, squeeze=False)
     for ax, (panel, panel_rows) in zip(axes[0], panels.items()):
         for r in panel_rows:
