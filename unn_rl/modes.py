@@ -109,37 +109,20 @@ def _check_fraction(fraction: float, original_frames: int) -> None:
 
 
 @dataclasses.dataclass
-class UNNMode:
-    """``mode=unn``: a fresh task module trained with the robot's frozen modules.
+class CommandTracking:
+    """Eq. 15's tracking of a task module's own commands, added to the task reward while it trains.
+
+    A robot carries out a command it can (its modules' business) and does something of its own
+    with one it cannot: saturated joints, two effectors holding one object pulling it apart. A
+    task module that learns to rely on the latter relies on that robot; tracking makes such
+    commands cost, so that the module asks for motions, which any robot's modules can carry out.
 
     Attributes:
-        output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
-            squares) or a folder holding ``<robot>_output.unnmod``.
-    """
-
-    name: str = "unn"
-    output_modules: str = "pretrained"
-
-    def __post_init__(self):
-        _check_source(self.output_modules)
-
-
-@dataclasses.dataclass
-class HCLMode:
-    """``mode=hcl``: a fresh task module trained on the HCL virtual robot (identity robot modules).
-
-    Attributes:
-        robot: the virtual robot's config, put on every limb of the task.
-        tracking_weight: weight of Eq. 15's command tracking added to the task reward; 0 trains
-            on the task reward alone. The virtual effectors obey any command they can, so a
-            command they cannot carry out (two effectors holding one object pulling it apart)
-            costs nothing there, but moves the object on arms; tracking makes it cost.
+        tracking_weight: weight of the tracking term; 0 trains on the task reward alone.
         alpha: Eq. 15's normalisation, 1/m.
         angular_weight: metres per radian in Eq. 15's pose distance.
     """
 
-    name: str = "hcl"
-    robot: str = "hcl"
     tracking_weight: float = 0.0
     alpha: float = 50.0
     angular_weight: float = 0.25
@@ -148,6 +131,37 @@ class HCLMode:
         check_field(self.alpha > 0, "alpha", f"must be > 0, got {self.alpha}")
         for name in ("tracking_weight", "angular_weight"):
             check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
+
+
+@dataclasses.dataclass
+class UNNMode(CommandTracking):
+    """``mode=unn``: a fresh task module trained with the robot's frozen modules.
+
+    Attributes:
+        output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
+            squares) or a folder holding ``<robot>_output.unnmod``.
+        tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
+    """
+
+    name: str = "unn"
+    output_modules: str = "pretrained"
+
+    def __post_init__(self):
+        super().__post_init__()
+        _check_source(self.output_modules)
+
+
+@dataclasses.dataclass
+class HCLMode(CommandTracking):
+    """``mode=hcl``: a fresh task module trained on the HCL virtual robot (identity robot modules).
+
+    Attributes:
+        robot: the virtual robot's config, put on every limb of the task.
+        tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
+    """
+
+    name: str = "hcl"
+    robot: str = "hcl"
 
 
 @dataclasses.dataclass
@@ -358,7 +372,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
         task = make_task_network(len(limbs), env.task.task_obs_dim)
-        tracking = getattr(mode, "tracking_weight", 0.0) > 0
+        tracking = mode.tracking_weight > 0
         actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE, keep_intermediate=tracking or keep_intermediate)
         transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
                                           env_reward_weight=1.0) if tracking else None)
