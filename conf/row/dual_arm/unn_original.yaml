@@ -3,10 +3,8 @@
 defaults:
   - override /mode: unn
   - override /robot: kuka
-mode:
-  # Eq. 15's tracking of its own commands, added to Eq. 9: trained without it, the task module
-  # commanded 1.6 m/s while holding, of which the Kuka arms carried out 0.07 (results/dual_arm/README.md).
-  tracking_weight: 0.5
+# No command tracking here (mode.tracking_weight 0): with 0.5 the original scored 1,196 and kept
+# 75% zero-shot on B.Blue-B.Blue, against 1,523 and 88% without (results/dual_arm/README.md).
 row:
   name: unn_original
   order: 3
