@@ -6,8 +6,8 @@ robot reached at t+1. ``d`` is the position distance plus ``angular_weight`` (m/
 rotation angle between the two orientations. The reward depends only on how well the robot
 modules follow the task module, not on the task's own reward. Residual recovery uses it alone;
 the Reacher primitive adds it, weighted, to Eq. 6 so that an output module learns from every step
-how well it realised the command it was given, and a task module on the HCL virtual robot
-(``mode=hcl``, ``tracking_weight``) from how much of its command the virtual effectors carried out.
+how well it realised the command it was given, and a task module (``mode=unn`` or ``mode=hcl``
+with a ``tracking_weight``) from how much of its commands its robot carried out.
 """
 from __future__ import annotations
 
