@@ -6,7 +6,8 @@ This runs a run's policy, as ``train.py`` would build it from the same overrides
 with ``mode.task_module=...`` runs a stored task module zero-shot), for ``--steps`` steps of a
 batch of test episodes at the mode, and prints one Markdown row per window of steps: the mean
 commanded linear effector speed, the speed the effector reached at the next step, the norm of
-their difference, Eq. 15's tracking value (:mod:`unn_rl.recovery`, alpha 50/m, 0.25 m/rad), and
+their difference, Eq. 15's tracking value (:mod:`unn_rl.recovery`, with the defaults of
+:class:`~unn_rl.modes.CommandTracking`), and
 the mean of each of the task's reward terms and metrics.
 
 Usage::
@@ -29,10 +30,8 @@ from unn_rl import keys
 from unn_rl.conf import CONF_DIR
 from unn_rl.envs.unn_env import INFO
 from unn_rl.experiment import check_config, make_env
-from unn_rl.modes import make_mode_policy
+from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.recovery import TRACKING, make_residual_reward
-
-ALPHA, ANGULAR_WEIGHT = 50.0, 0.25
 
 
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000) -> str:
@@ -57,7 +56,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         settings = check_config(cfg)
     env = make_env(settings, batch, seed, time_limit=steps)
     policy = make_mode_policy(settings.mode, env, settings.ppo.frames_per_batch, keep_intermediate=True)
-    tracking = make_residual_reward(env, ALPHA, ANGULAR_WEIGHT, weight=1.0)
+    defaults = CommandTracking()
+    tracking = make_residual_reward(env, defaults.alpha, defaults.angular_weight, weight=1.0)
     effectors = [limb for limb in env.limbs if not limb.is_base]
     dt = 1.0 / env.control_rate
     per_step = []
