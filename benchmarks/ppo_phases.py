@@ -27,13 +27,17 @@ from unn_rl.modes import UNNMode, make_mode_policy
 from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_threads
 
 
-def phase_times(batch: int, batches: int, update_threads: int | None = None) -> dict[str, float]:
+def phase_times(batch: int, batches: int, update_threads: int | None = None, compile_policy: bool = False,
+                compile_loss: bool = False) -> dict[str, float]:
     """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one.
 
     Args:
         batch: simulations in the env's batch.
         batches: PPO batches counted.
         update_threads: ``ppo.update_threads``; None: the env's physics threads, as in training.
+        compile_policy: let the collector ``torch.compile`` the collection policy (its
+            ``compile_policy`` option); the first, uncounted batch pays for the compilation.
+        compile_loss: ``torch.compile`` the loss module (the backward is compiled with it).
     """
     env = make_tennis_env(batch)
     threads = env.physics.nthread if update_threads is None else update_threads
@@ -42,17 +46,17 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None) -> 
     policy = make_mode_policy(UNNMode(), env, cfg.frames_per_batch)
     critic = make_value_network(env, cfg.critic_hidden)
     loss_module, advantage = make_loss(policy.actor, critic, policy.stage, cfg)
+    loss_forward = torch.compile(loss_module, dynamic=False) if compile_loss else loss_module
     params = list(policy.trainable) + list(critic.parameters())
     optimizer = torch.optim.Adam(params, lr=cfg.lr, eps=1e-5)
     collector = Collector(env, collection_policy(policy.actor), frames_per_batch=cfg.frames_per_batch,
-                          total_frames=cfg.total_frames, auto_register_policy_transforms=False)
+                          total_frames=cfg.total_frames, auto_register_policy_transforms=False,
+                          compile_policy={"dynamic": False} if compile_policy else None)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     totals: dict[str, float] = collections.defaultdict(float)
     clock = time.perf_counter
     for index, data in enumerate(_timed(collector, totals, "collection")):
-        if index == 0:
-            totals.clear()  # the first batch pays for warm-up
         with torch_threads(cfg.update_threads):
             for _ in range(cfg.epochs):
                 start = clock()
@@ -65,7 +69,7 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None) -> 
                 # Drawing a minibatch counts as part of the loss forward.
                 for minibatch in _timed(buffer, totals, "loss_forward"):
                     start = clock()
-                    losses = loss_module(minibatch)
+                    losses = loss_forward(minibatch)
                     total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
                     totals["loss_forward"] += clock() - start
                     start = clock()
@@ -76,6 +80,8 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None) -> 
                     torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
                     optimizer.step()
                     totals["optimizer_step"] += clock() - start
+        if index == 0:
+            totals.clear()  # the first batch, collection and update, pays for warm-up
     collector.shutdown()
     env.close()
     per_batch = {name: 1000 * seconds / batches for name, seconds in totals.items()}
@@ -101,9 +107,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--batches", type=int, default=5, help="PPO batches counted (after one warm-up batch)")
     parser.add_argument("--update-threads", type=int, default=None,
                         help="torch threads of the update phases (0: the collection's 1); default: the physics threads")
+    parser.add_argument("--compile-policy", action="store_true", help="torch.compile the collection policy")
+    parser.add_argument("--compile-loss", action="store_true", help="torch.compile the PPO loss")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    figures = phase_times(args.batch, args.batches, args.update_threads)
+    figures = phase_times(args.batch, args.batches, args.update_threads, args.compile_policy, args.compile_loss)
     print(json.dumps({name: round(value, 1) for name, value in figures.items()}))
 
 
