@@ -13,6 +13,8 @@ from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.basket_ball import BasketBall
 from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.modes import UNNTransferMode, make_mode_policy, task_module_contract
+from unn_rl.modules.analytic_output import make_analytic_output_module
+from unn_rl.modules.basket_catcher import make_basket_catcher
 from unn_rl.modules.networks import GaussianMLP
 from unn_rl.modules.task_module import make_task_network
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline
@@ -41,33 +43,40 @@ def test_specs_and_random_episode(left, right):
 
 
 def _scripted_catch(env, steps):
-    """Drives the base so the ball comes down between the palms; the hands hold still.
+    """The hand-written catcher through the analytic output modules (identities on the HCL).
 
     Returns:
         Steps each simulation kept the ball up in its first episode, and the grasp's flags.
     """
-    task, (left, right, base) = env.task, env.limbs
-    palm_centre = torch.tensor((task.ready["left"] + task.ready["right"]) / 2, dtype=torch.float64)
-    palm_top = palm_centre[2] + 0.04 + task.ball_radius
-    gravity = -float(env.model.opt.gravity[2])
+    limbs = [make_limb_modules(limb, None if limb.is_virtual or limb.is_base else
+                               make_analytic_output_module(limb.chain, limb.robot.config, limb.name))
+             for limb in env.limbs]
+    policy = make_unn_pipeline(limbs, make_basket_catcher(env.task), trained=None)
     td = env.reset()
     kept, alive = np.zeros(env.batch_size[0]), np.ones(env.batch_size[0], dtype=bool)
-    for _ in range(steps):
-        ball, velocity = task.ball_state(env.physics)
-        # Where the ball comes down to the palms' height: the base goes where that is between them.
-        disc = (velocity[:, 2] ** 2 + 2 * gravity * (ball[:, 2] - palm_top)).clamp_min(0)
-        fall_time = ((velocity[:, 2] + disc.sqrt()) / gravity).clamp_min(0)
-        landing = ball[:, :2] + velocity[:, :2] * fall_time[:, None]
-        chassis = torch.from_numpy(env.physics.qpos[:, base.qpos_indices])
-        base_velocity = 10.0 * (landing - palm_centre[:2] - chassis) + velocity[:, :2] * (fall_time[:, None] < 0.1)
-        td[keys.action(base.name)] = (base_velocity / base.action_scale[0]).clamp(-1, 1).float()
-        for hand in (left, right):
-            td[keys.action(hand.name)] = torch.zeros(env.batch_size[0], hand.action_dim)
-        out = env.step(td)
-        td = out["next"]
-        kept += out["next", INFO, "kept"][:, 0].numpy() * alive
-        alive &= ~out["next", keys.DONE][:, 0].numpy()
-    return kept, task.grasp.held.copy()
+    with torch.no_grad():
+        for _ in range(steps):
+            out = env.step(policy(td))
+            td = out["next"]
+            kept += out["next", INFO, "kept"][:, 0].numpy() * alive
+            alive &= ~out["next", keys.DONE][:, 0].numpy()
+    return kept, env.task.grasp.held.copy()
+
+
+def test_the_catcher_reads_only_its_inputs_and_writes_the_commands():
+    env = _env("kuka", "kuka")
+    catcher = make_basket_catcher(env.task)
+    limbs = ["left", "right", "base"]
+    assert catcher.in_keys == [*[keys.effector_state(limb) for limb in limbs], keys.TASK_OBS]
+    assert catcher.out_keys == [keys.command(limb) for limb in limbs]
+    td = env.reset()
+    for limb in env.limbs:
+        module = make_limb_modules(limb).input
+        td.update(module(td.select(*module.in_keys)))
+    out = catcher(td.select(*catcher.in_keys))
+    for key in catcher.out_keys:
+        assert out[key].shape == (4, keys.COMMAND_DIM) and out[key].abs().max() <= 1
+    env.close()
 
 
 @pytest.mark.parametrize("hand, rule", [("kuka", "each"), ("generic3", "each"), ("hcl_mounted", "each"),
@@ -77,6 +86,33 @@ def test_scripted_catch_keeps_the_ball_up(hand, rule):
     kept, held = _scripted_catch(env, 150)
     np.testing.assert_array_equal(kept, 150)
     assert held.all() if rule == "all" else held.any(axis=1).all()
+    env.close()
+
+
+def test_landing_is_where_the_ball_comes_down_through_the_seat_height():
+    env = _env("kuka", "kuka", batch_size=8, catch_point=(1.5, 0.0, 1.1))  # out of the palms' way
+    still = {key: torch.zeros(spec.shape) for key, spec in env.action_spec.items(True, True)}
+    td = env.reset()
+    height = env.task.seat(env.physics)[:, 2]
+    predictions, crossed = [], torch.zeros(8, 3, dtype=torch.float64)
+    for step in range(100):
+        if step in (0, 30):  # thrown (the ball starts below the seat, rising), and coming down
+            predictions.append(env.task.landing(env.physics))
+        before = env.task.ball_state(env.physics)[0].clone()  # a view of the physics state
+        td = env.step(td.update(still))["next"]
+        after = env.task.ball_state(env.physics)[0]
+        now = (before[:, 2] >= height) & (after[:, 2] < height)
+        # Between two steps the flight is a straight line to well under a millimetre; the
+        # integrator (semi-implicit Euler) strays from the parabola by a few millimetres.
+        share = ((before[:, 2] - height) / (before[:, 2] - after[:, 2]))[:, None]
+        crossed[now] = (before + share * (after - before))[now]
+    assert (crossed != 0).any(dim=1).all()  # every ball came down through the seat's height
+    for predicted in predictions:
+        torch.testing.assert_close(predicted, crossed, atol=1e-2, rtol=0)
+    # Now under the seat's height and falling: the ball is its own landing point.
+    ball = env.task.ball_state(env.physics)[0]
+    assert (ball[:, 2] < height).all()
+    torch.testing.assert_close(env.task.landing(env.physics), ball)
     env.close()
 
 

@@ -32,7 +32,10 @@ with ``d`` the distance from the ball to where a caught ball sits (above the pal
 The authors' code rewarded the ball's nearness to the body, unbounded (``0.1 + 1 / (0.5 d^2)``,
 ``reference/original_implementation_facts.md`` 3.5 and bug 3); this is a bounded version, its
 weight in config (0 gives Eq. 14 alone). It only acts in the last moments of a throw and after a
-catch, and tells a policy where the ball must come down. The episode terminates when the ball
+catch, and tells a policy where the ball must come down. A fourth, ``intercept`` =
+``exp(-(m / intercept_scale)^2)``, with ``m`` the distance from the seat to where the ball will
+come down through the seat's height (:meth:`BasketBall.landing`), acts all through a throw; its
+weight is 0 by default, since it did not teach PPO to catch (``results/basket_ball/README.md``). The episode terminates when the ball
 falls below ``drop_height`` (that step earns nothing) and when a hand is farther than
 ``hand_reach`` from its mount: no arm can be, and a virtual hand must stay within an arm's reach
 (one that may roam keeps the ball "up" by flying off with it). Joint limits on the virtual hands
@@ -65,6 +68,27 @@ BALL = "ball"
 PALM = "gripper"  # the tool geom each hand holds
 
 
+def ballistic_landing(ball: torch.Tensor, velocity: torch.Tensor, height: torch.Tensor, gravity: float) -> torch.Tensor:
+    """Where a ball in free flight comes down through ``height`` (..., 3).
+
+    Args:
+        ball: positions (..., 3), m.
+        velocity: linear velocities (..., 3), m/s.
+        height: the height of each (...), m.
+        gravity: its magnitude, m/s^2 (acting along -z).
+
+    Returns:
+        The crossing point on the way down; a ball that will not reach ``height`` again (below it
+        and falling, or resting at it) is its own landing point.
+    """
+    disc = velocity[..., 2] ** 2 + 2 * gravity * (ball[..., 2] - height)
+    fall_time = (velocity[..., 2] + disc.clamp_min(0).sqrt()) / gravity
+    crosses = (disc > 0) & (fall_time > 0)
+    landing = ball + velocity * fall_time.clamp_min(0)[..., None]
+    landing[..., 2] = height
+    return torch.where(crosses[..., None], landing, ball)
+
+
 def _pair(values: Sequence[float], name: str) -> tuple[float, float]:
     low, high = (float(v) for v in values)
     if not 0 < low <= high:
@@ -77,7 +101,8 @@ class BasketBall(Task):
 
     Args:
         robots: ``{"left": config, "right": config}``, arms or mounted HCL virtual hands.
-        reward_weights: weights of ``alive`` (the paper's alpha), ``ball_still`` and ``approach``.
+        reward_weights: weights of ``alive`` (the paper's alpha), ``ball_still``, ``approach`` and
+            ``intercept``.
         time_limit: episode length in policy steps.
         base: the mobile base's robot config name; it needs mounts ``left_mount`` and ``right_mount``.
         ball_radius: m.
@@ -93,6 +118,7 @@ class BasketBall(Task):
         hand_size: half-sizes of each palm box (m); thicker than the radius of an arm's last link,
             so the palm, not the link, meets the ball.
         approach_scale: length scale of the ``approach`` term (m).
+        intercept_scale: length scale of the ``intercept`` term (m).
         catch_rule: ``"all"``: the ball sticks once both palms touch it; ``"each"``: once one does.
         hand_reach: the episode ends when a palm is farther than this from its mount (m).
     """
@@ -101,7 +127,7 @@ class BasketBall(Task):
     limb_kinds = {"left": ("arm", "virtual"), "right": ("arm", "virtual"), BASE: ("mobile_base",)}
     default_limbs = HANDS
     task_obs_dim = 6
-    reward_term_names = ("alive", "ball_still", "approach")
+    reward_term_names = ("alive", "ball_still", "approach", "intercept")
     metric_names = ("kept",)
     camera_body = f"{BASE}/chassis"
 
@@ -124,6 +150,7 @@ class BasketBall(Task):
         approach_scale: float = 0.3,
         catch_rule: str = "each",
         hand_reach: float = 1.05,
+        intercept_scale: float = 0.5,
     ):
         hands = {}
         for limb, config in robots.items():
@@ -132,14 +159,16 @@ class BasketBall(Task):
                     f"task {self.name!r}: robot {config.name!r} on limb {limb!r} floats free and cannot ride on the "
                     f"base; use a mounted virtual effector (robot hcl_mounted, or mode.robot=hcl_mounted)")
             hands[limb] = config.with_tool(PALM, tuple(float(x) for x in hand_size))
-        weights = reward_weights or {"alive": 0.1, "ball_still": 1.0, "approach": 0.5}
+        weights = reward_weights or {"alive": 0.1, "ball_still": 1.0, "approach": 0.5, "intercept": 0.0}
         super().__init__({**hands, BASE: load_robot_config(base)}, weights, time_limit)
-        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or approach_scale <= 0:
-            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0, approach_scale > 0; got "
-                             f"{ball_radius}, {ball_mass}, {throw_spread}, {approach_scale}")
-        self.approach_scale, self.catch_rule, self.hand_reach = float(approach_scale), catch_rule, float(hand_reach)
+        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or approach_scale <= 0 or intercept_scale <= 0:
+            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0, approach_scale > 0, "
+                             f"intercept_scale > 0; got {ball_radius}, {ball_mass}, {throw_spread}, {approach_scale}, "
+                             f"{intercept_scale}")
+        self.approach_scale, self.intercept_scale = float(approach_scale), float(intercept_scale)
+        self.catch_rule, self.hand_reach = catch_rule, float(hand_reach)
         # Where a caught ball sits, above the palms' midpoint.
-        self._seat = torch.tensor([0.0, 0.0, float(hand_size[2]) + float(ball_radius)], dtype=torch.float64)
+        self.seat_offset = torch.tensor([0.0, 0.0, float(hand_size[2]) + float(ball_radius)], dtype=torch.float64)
         self.ball_radius, self.ball_mass, self.drop_height = float(ball_radius), float(ball_mass), float(drop_height)
         self.throw_from = np.asarray(throw_from, dtype=np.float64)
         self.catch_point = np.asarray(catch_point, dtype=np.float64)
@@ -187,6 +216,7 @@ class BasketBall(Task):
         self._ball_qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
         self._ball_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
         self._gravity = np.asarray(model.opt.gravity, dtype=np.float64)
+        self.gravity = -float(self._gravity[2])
         self.grasp.bind(model, batch_size)
         self._poses = [EffectorPose(limb) for limb in limbs]
         self._mounts = [torch.from_numpy(self._mount_position(limb)) for limb in HANDS]
@@ -220,7 +250,11 @@ class BasketBall(Task):
         """Where a caught ball sits (batch, 3), world frame: above the palms' midpoint."""
         (left, _), (right, _), (base, base_rot) = (pose(physics) for pose in self._poses)
         midpoint = base + (base_rot @ ((left + right) / 2)[..., None])[..., 0]
-        return midpoint + self._seat
+        return midpoint + self.seat_offset
+
+    def landing(self, physics: BatchedPhysics) -> torch.Tensor:
+        """Where the ball comes down through the seat's height (batch, 3), world frame (:func:`ballistic_landing`)."""
+        return ballistic_landing(*self.ball_state(physics), self.seat(physics)[:, 2], self.gravity)
 
     def _up(self, physics: BatchedPhysics) -> np.ndarray:
         return physics.qpos[:, self._ball_qpos.start + 2] >= self.drop_height
@@ -231,9 +265,12 @@ class BasketBall(Task):
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         up = torch.from_numpy(self._up(physics)).to(torch.float64)
         ball, velocity = self.ball_state(physics)
-        distance = (ball - self.seat(physics)).norm(dim=-1)
+        seat = self.seat(physics)
+        distance = (ball - seat).norm(dim=-1)
+        miss = (ballistic_landing(ball, velocity, seat[:, 2], self.gravity) - seat).norm(dim=-1)
         return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1)),
-                "approach": up * torch.exp(-((distance / self.approach_scale) ** 2))}
+                "approach": up * torch.exp(-((distance / self.approach_scale) ** 2)),
+                "intercept": up * torch.exp(-((miss / self.intercept_scale) ** 2))}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
