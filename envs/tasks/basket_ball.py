@@ -35,8 +35,9 @@ weight in config (0 gives Eq. 14 alone). It only acts in the last moments of a t
 catch, and tells a policy where the ball must come down. A fourth, ``intercept`` =
 ``exp(-(m / intercept_scale)^2)``, with ``m`` the distance from the seat to where the ball will
 come down through the seat's height (:meth:`BasketBall.landing`), acts all through a throw; its
-weight is 0 by default, since it did not teach PPO to catch (``results/basket_ball/README.md``). The episode terminates when the ball
-falls below ``drop_height`` (that step earns nothing) and when a hand is farther than
+weight is 0 by default, since it did not teach PPO to catch (``results/basket_ball/README.md``).
+The episode terminates when the ball falls below ``drop_height`` (that step earns nothing) and
+when a hand is farther than
 ``hand_reach`` from its mount: no arm can be, and a virtual hand must stay within an arm's reach
 (one that may roam keeps the ball "up" by flying off with it). Joint limits on the virtual hands
 would bound them too, but trap them: a hand pushed against a limit moves the same whatever the
