@@ -1,14 +1,15 @@
 """A hand-written Basket-Ball task module: drive the base so the ball comes down onto the palms.
 
 It is not learned. It reads what a learned Basket-Ball task module reads (each limb's effector
-state and the task observation) and writes the same commands: while the ball is in the air, the
+state and the task observation) and writes the same commands. While the ball is in the air, the
 base heads for the point where the ball will come down through the palms' height, at a speed
 proportional to the distance left, and moves with the ball over its last centimetres (so the palms
-meet it at little relative speed), and stops once the ball is down (caught, or gone); the hands
-hold their ready points throughout (a velocity servo left at zero gives way slowly under a ball's
-weight: the HCL's hands sank about 1.5 cm/s). Like any task module it is robot-agnostic, so it runs on every hand
-pairing through that pairing's output modules: it shows what the task asks of a task module and
-how much of a good one the robots' modules carry out (``python -m unn_rl.basket_ball_bounds``).
+meet it at little relative speed); it stops once the ball is down (caught, or gone). The hands
+hold their ready points throughout: a velocity servo left at zero gives way slowly under a ball's
+weight (the HCL's hands sank about 1.5 cm/s). Like any task module it is robot-agnostic, so it
+runs on every hand pairing through that pairing's output modules: it shows what the task asks of
+a task module and how much of a good one the robots' modules carry out
+(``python -m unn_rl.basket_ball_bounds``).
 """
 from __future__ import annotations
 

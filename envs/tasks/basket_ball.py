@@ -37,13 +37,13 @@ catch, and tells a policy where the ball must come down. A fourth, ``intercept``
 come down through the seat's height (:meth:`BasketBall.landing`), acts all through a throw; its
 weight is 0 by default, since it did not teach PPO to catch (``results/basket_ball/README.md``).
 The episode terminates when the ball falls below ``drop_height`` (that step earns nothing) and
-when a hand is farther than
-``hand_reach`` from its mount: no arm can be, and a virtual hand must stay within an arm's reach
-(one that may roam keeps the ball "up" by flying off with it). Joint limits on the virtual hands
-would bound them too, but trap them: a hand pushed against a limit moves the same whatever the
-command, so nothing brings the command back (PPO's HCL policies ended with their hands pinned
-there, away from the ball). Metric ``kept``: 1 per step with the ball above
-``drop_height`` (Table 5). What PPO learns here, and that it is less than doing nothing, is in
+when a hand is farther than ``hand_reach`` from its mount: no arm can be, and a virtual hand must
+stay within an arm's reach (one that may roam keeps the ball "up" by flying off with it). Joint
+limits on the virtual hands would bound them too, but trap them: a hand pushed against a limit
+moves the same whatever the command, so nothing brings the command back (PPO's HCL policies ended
+with their hands pinned there, away from the ball). Metric ``kept``: 1 per step with the ball
+above ``drop_height`` (Table 5). What PPO learns here, that it is less than doing nothing, and
+that a hand-written task module (:mod:`unn_rl.modules.basket_catcher`) catches every throw, is in
 ``results/basket_ball/README.md``.
 """
 from __future__ import annotations
