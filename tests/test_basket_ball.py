@@ -91,7 +91,7 @@ def test_scripted_catch_keeps_the_ball_up(hand, rule):
 
 def test_landing_is_where_the_ball_comes_down_through_the_seat_height():
     env = _env("kuka", "kuka", batch_size=8, catch_point=(1.5, 0.0, 1.1))  # out of the palms' way
-    still = {key: torch.zeros(spec.shape) for key, spec in env.action_spec.items(True, True)}
+    still = env.action_spec.zero()
     td = env.reset()
     height = env.task.seat(env.physics)[:, 2]
     predictions, crossed = [], torch.zeros(8, 3, dtype=torch.float64)
@@ -118,7 +118,7 @@ def test_landing_is_where_the_ball_comes_down_through_the_seat_height():
 
 def test_the_ball_drops_without_a_catch():
     env = _env("kuka", "kuka", batch_size=8, time_limit=150, catch_point=(1.5, 0.0, 1.1))  # out of the palms' way
-    still = {key: torch.zeros(spec.shape) for key, spec in env.action_spec.items(True, True)}
+    still = env.action_spec.zero()
     rollout = env.rollout(150, policy=lambda td: td.update(still), break_when_any_done=False)
     terminated = rollout["next", keys.TERMINATED][..., 0]
     assert terminated.any(dim=1).all()  # every simulation's ball fell

@@ -17,14 +17,15 @@ from __future__ import annotations
 
 import argparse
 import tempfile
+from collections.abc import Callable
 
 import numpy as np
 import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import open_dict
+from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule
 
-from unn_rl import keys
 from unn_rl.conf import CONF_DIR
 from unn_rl.evaluation import evaluate
 from unn_rl.experiment import check_config, make_env
@@ -36,10 +37,8 @@ PAIRINGS = ("hcl_mounted", "kuka", "generic3")
 CATCH_MARGIN_S = 0.5  # s past the longest flight
 
 
-def _still(env) -> TensorDictModule:
-    dims = [limb.action_dim for limb in env.limbs]
-    return TensorDictModule(lambda obs: tuple(torch.zeros(*obs.shape[:-1], d) for d in dims),
-                            in_keys=[keys.TASK_OBS], out_keys=[keys.action(limb.name) for limb in env.limbs])
+def _still(env) -> Callable[[TensorDictBase], TensorDictBase]:
+    return lambda td: td.update(env.action_spec.zero())
 
 
 def _catcher(env) -> TensorDictModule:

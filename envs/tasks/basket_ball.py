@@ -217,7 +217,6 @@ class BasketBall(Task):
         self._ball_qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
         self._ball_qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
         self._gravity = np.asarray(model.opt.gravity, dtype=np.float64)
-        self.gravity = -float(self._gravity[2])
         self.grasp.bind(model, batch_size)
         self._poses = [EffectorPose(limb) for limb in limbs]
         self._mounts = [torch.from_numpy(self._mount_position(limb)) for limb in HANDS]
@@ -252,6 +251,11 @@ class BasketBall(Task):
         (left, _), (right, _), (base, base_rot) = (pose(physics) for pose in self._poses)
         midpoint = base + (base_rot @ ((left + right) / 2)[..., None])[..., 0]
         return midpoint + self.seat_offset
+
+    @property
+    def gravity(self) -> float:
+        """The magnitude of the model's gravity (m/s^2), which acts along -z."""
+        return -float(self._gravity[2])
 
     def landing(self, physics: BatchedPhysics) -> torch.Tensor:
         """Where the ball comes down through the seat's height (batch, 3), world frame (:func:`ballistic_landing`)."""
