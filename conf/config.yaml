@@ -27,6 +27,7 @@ ppo:                          # unn_rl.ppo.PPOConfig
   checkpoint_every: 10        # batches
   collector_workers: 0        # 0: collect in this process; n: TorchRL MultiSyncCollector, n processes
   init_log_std: null          # the trained networks' starting log-std (exploration); null: their own
+  noise_time_constant_s: 0.0  # s, exploration noise correlated in time (AR(1), the policy's own per-step law); 0: white
   reward_scale: 1.0           # rewards x this before GAE (critic targets of order one); logs keep task units
   update_threads: ${env.nthread}  # torch threads for GAE and the updates (the physics cores idle then); 0: torch_threads
 

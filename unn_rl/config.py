@@ -65,6 +65,9 @@ class PPOConfig:
             cores). frames_per_batch must then be a multiple of n x env.batch_size.
         init_log_std: the log standard deviation the trained networks start from (their
             exploration noise); None keeps each network's own (-0.5 when fresh).
+        noise_time_constant_s: the time constant (s) of the trained stage's exploration noise,
+            an AR(1) process per simulation with the policy's own per-step distribution
+            (:mod:`unn_rl.exploration`); 0 samples white noise, as PPO does by default.
         reward_scale: rewards are multiplied by this before the advantages are computed, so
             the critic learns returns of order one when a task's are in the hundreds (its
             gradient would otherwise dominate the shared gradient-norm clip); the logged
@@ -94,6 +97,7 @@ class PPOConfig:
     checkpoint_every: int = 10
     collector_workers: int = 0
     init_log_std: float | None = None
+    noise_time_constant_s: float = 0.0
     reward_scale: float = 1.0
     update_threads: int = 0
 
@@ -108,6 +112,8 @@ class PPOConfig:
         for name in ("entropy_coef", "critic_coef"):
             check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
         check_field(self.collector_workers >= 0, "collector_workers", f"must be >= 0, got {self.collector_workers}")
+        check_field(self.noise_time_constant_s >= 0, "noise_time_constant_s",
+                    f"must be >= 0 (0: white noise), got {self.noise_time_constant_s}")
         check_field(self.update_threads >= 0, "update_threads", f"must be >= 0, got {self.update_threads}")
         # GaussianMLP clamps its log-std to [-5, 1]: a start outside would not be the start.
         check_field(self.init_log_std is None or -5 <= self.init_log_std <= 1, "init_log_std",

@@ -51,6 +51,7 @@ from unn_rl.checkpoint import (
 from unn_rl.config import ConfigError, PPOConfig
 from unn_rl.envs.unn_env import INFO
 from unn_rl.evaluation import mean_or_nan
+from unn_rl.exploration import CorrelatedSample, noise_correlation
 from unn_rl.modules.vanilla import vanilla_in_keys
 from unn_rl.pipeline import ppo_keys
 from unn_rl.run_logging import RunLogger
@@ -98,13 +99,27 @@ def loss_actor(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorD
     return ProbabilisticTensorDictSequential(*modules[first: last + 1])
 
 
-def collection_policy(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
-    """The actor, also keeping in its output what :func:`loss_actor` reads from the frozen modules before it."""
-    written = [key for module in actor.module for key in module.out_keys]
+def collection_policy(actor: ProbabilisticTensorDictSequential, correlation: float = 0.0
+                      ) -> ProbabilisticTensorDictSequential:
+    """The actor as the collector runs it.
+
+    It also keeps in its output what :func:`loss_actor` reads from the frozen modules before the
+    trained stage, and with ``correlation`` > 0 its trained stage samples noise correlated in
+    time (:class:`~unn_rl.exploration.CorrelatedSample`, right after the stage's distribution).
+
+    Args:
+        actor: the pipeline with a trained stage.
+        correlation: the AR(1) coefficient of the exploration noise between steps; 0: white.
+    """
+    modules = list(actor.module)
+    written = [key for module in modules for key in module.out_keys]
     kept = [key for key in loss_actor(actor).in_keys if key in written and key not in actor.out_keys]
-    if not kept:
+    if not kept and not correlation:
         return actor
-    return ProbabilisticTensorDictSequential(*actor.module, selected_out_keys=[*actor.out_keys, *kept])
+    if correlation:
+        last = max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
+        modules.insert(last + 1, CorrelatedSample(modules[last], correlation))
+    return ProbabilisticTensorDictSequential(*modules, selected_out_keys=[*actor.out_keys, *kept])
 
 
 def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule, stage: str, cfg: PPOConfig
@@ -256,7 +271,8 @@ def train(
     # The pipelines are feed-forward: they need none of the env transforms (InitTracker, primers)
     # the collector would otherwise look for and warn about.
     total = remaining_batches * cfg.frames_per_batch
-    policy = collection_policy(actor)
+    correlation = noise_correlation(cfg.noise_time_constant_s, env.control_rate) if cfg.noise_time_constant_s else 0.0
+    policy = collection_policy(actor, correlation)
     if workers:
         # Each worker's batch is concatenated along the simulations (cat_results=0): the batch
         # stays (simulations, time), as with one process.
