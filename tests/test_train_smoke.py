@@ -177,7 +177,8 @@ def tennis_runs(tmp_path_factory):
     runs["unn"] = run("unn", *tennis, "mode=unn", "robot=kuka", f"mode.output_modules={modules}")
     runs["hcl"] = run("hcl", *tennis, "mode=hcl")
     runs["hcl_tracking"] = run("hcl_tracking", *tennis, "mode=hcl", "mode.tracking_weight=0.5")
-    runs["ppo"] = run("ppo", *tennis, "mode=ppo", "robot=kuka")
+    # The baseline explores with noise correlated in time: train.py's path through that sampler.
+    runs["ppo"] = run("ppo", *tennis, "mode=ppo", "robot=kuka", "ppo.noise_time_constant_s=0.1")
     task_module = runs["unn"] / "modules" / "tennis_task.unnmod"
     runs["unn_transfer"] = run("unn_transfer", *tennis, "mode=unn_transfer", "robot=generic3",
                                f"mode.task_module={task_module}", f"mode.output_modules={modules}",

@@ -13,6 +13,9 @@ task:
   # throws within the budget (a catch takes about a second, 50 steps); test episodes have the
   # paper's length (eval.time_limit), and the table's metric counts steps over all of it.
   time_limit: 500
+  # The intercept term in place of the approach term: it pays all through a throw for the palms
+  # being under where the ball will come down (results/basket_ball/README.md, correlated noise).
+  reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.0, intercept: 1.0}
 env:
   batch_size: 256
 ppo:
@@ -25,6 +28,10 @@ ppo:
   # hands where the policy puts them.
   reward_scale: 0.1
   init_log_std: -1.0
+  # White noise on the command averages out within a throw, and PPO learns nothing here; noise
+  # correlated over half a second moves the base far enough for a catch to depend on it.
+  noise_time_constant_s: 0.5
+  gamma: 0.995                # a 4-s horizon: what the hands do after a catch counts for longer
 eval:
   episodes: 100
   batch_size: 100             # one batch of simulations for all test episodes
