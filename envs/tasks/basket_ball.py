@@ -122,6 +122,8 @@ class BasketBall(Task):
         intercept_scale: length scale of the ``intercept`` term (m).
         catch_rule: ``"all"``: the ball sticks once both palms touch it; ``"each"``: once one does.
         hand_reach: the episode ends when a palm is farther than this from its mount (m).
+        base_reach: the episode ends when the base is farther than this from where it started,
+            horizontally (m); None: it may roam.
     """
 
     name = "basket_ball"
@@ -152,6 +154,7 @@ class BasketBall(Task):
         catch_rule: str = "each",
         hand_reach: float = 1.05,
         intercept_scale: float = 0.5,
+        base_reach: float | None = None,
     ):
         hands = {}
         for limb, config in robots.items():
@@ -168,6 +171,9 @@ class BasketBall(Task):
                              f"{intercept_scale}")
         self.approach_scale, self.intercept_scale = float(approach_scale), float(intercept_scale)
         self.catch_rule, self.hand_reach = catch_rule, float(hand_reach)
+        if base_reach is not None and base_reach <= 0:
+            raise ValueError(f"base_reach must be > 0 or None, got {base_reach}")
+        self.base_reach = None if base_reach is None else float(base_reach)
         # Where a caught ball sits, above the palms' midpoint.
         self.seat_offset = torch.tensor([0.0, 0.0, float(hand_size[2]) + float(ball_radius)], dtype=torch.float64)
         self.ball_radius, self.ball_mass, self.drop_height = float(ball_radius), float(ball_mass), float(drop_height)
@@ -283,4 +289,6 @@ class BasketBall(Task):
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
         hands = [pose(physics)[0] for pose in self._poses[: len(HANDS)]]
         strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach for hand, mount in zip(hands, self._mounts))
+        if self.base_reach is not None:  # the base starts at the origin
+            strayed = strayed + (self._poses[-1](physics)[0][:, :2].norm(dim=-1) > self.base_reach)
         return ~self._up(physics) | strayed.numpy().astype(bool)
