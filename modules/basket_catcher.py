@@ -34,19 +34,24 @@ class BaseUnderBall(torch.nn.Module):
         margin: the ball counts as in the air while higher than this above the seat, m.
         match_distance: the base moves with the ball once it is this close to its landing point
             (horizontally), m.
+        ball_frame: the task's ``ball_frame``: ``"world"``, or ``"base"`` (the ball relative to
+            the chassis).
     """
 
     def __init__(self, seat_offset: torch.Tensor, ready: torch.Tensor, gravity: float, gain: float = 3.0,
-                 hold_gain: float = 5.0, margin: float = 0.05, match_distance: float = 0.1):
+                 hold_gain: float = 5.0, margin: float = 0.05, match_distance: float = 0.1, ball_frame: str = "world"):
         super().__init__()
         self.register_buffer("seat_offset", seat_offset.to(torch.float32), persistent=False)
         self.register_buffer("ready", ready.to(torch.float32), persistent=False)
         self.gravity, self.gain, self.hold_gain, self.margin = gravity, gain, hold_gain, margin
         self.match_distance = match_distance
+        self.relative = ball_frame == "base"
 
     def forward(self, left: torch.Tensor, right: torch.Tensor, base: torch.Tensor, task_obs: torch.Tensor
                 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         ball, velocity = task_obs[..., :3], task_obs[..., 3:6]
+        if self.relative:  # back to the world frame, in which the base reports its own state
+            ball, velocity = ball + base[..., :3], velocity + base[..., 3:6]
         # The hands report in the chassis frame and the base (which does not turn) in the world's.
         seat = base[..., :3] + (left[..., :3] + right[..., :3]) / 2 + self.seat_offset
         landing = ballistic_landing(ball, velocity, seat[..., 2], self.gravity)
@@ -64,5 +69,6 @@ def make_basket_catcher(task, gain: float = 3.0) -> TensorDictModule:
     """The hand-written task module for a bound :class:`~unn_rl.envs.tasks.basket_ball.BasketBall` task."""
     limbs = [*HANDS, BASE]
     ready = torch.tensor(np.stack([task.ready[hand] for hand in HANDS]))
-    return TensorDictModule(BaseUnderBall(task.seat_offset, ready, task.gravity, gain), in_keys=task_in_keys(limbs),
+    return TensorDictModule(BaseUnderBall(task.seat_offset, ready, task.gravity, gain, ball_frame=task.ball_frame),
+                            in_keys=task_in_keys(limbs),
                             out_keys=[keys.command(limb) for limb in limbs])

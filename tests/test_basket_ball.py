@@ -116,6 +116,46 @@ def test_landing_is_where_the_ball_comes_down_through_the_seat_height():
     env.close()
 
 
+def test_the_ball_relative_to_the_base_and_the_catcher_in_either_frame():
+    """In the base frame the task observation is the world one less the chassis's state, and the
+    catcher, reading either, drives the same trajectory (to float precision)."""
+    envs = {frame: _env("hcl_mounted", "hcl_mounted", batch_size=4, time_limit=60, ball_frame=frame)
+            for frame in ("world", "base")}
+    balls = {}
+    for frame, env in envs.items():
+        limbs = [make_limb_modules(limb) for limb in env.limbs]
+        policy = make_unn_pipeline(limbs, make_basket_catcher(env.task), trained=None, keep_intermediate=True)
+        td, trajectory = env.reset(), []
+        with torch.no_grad():
+            for _ in range(60):
+                td = policy(td)
+                if frame == "base":
+                    chassis = td[keys.effector_state("base")]
+                    world = env.task.ball_state(env.physics)
+                    torch.testing.assert_close(td[keys.TASK_OBS][:, :3], (world[0] - chassis[:, :3].double()).float(),
+                                               atol=1e-5, rtol=0)
+                    torch.testing.assert_close(td[keys.TASK_OBS][:, 3:], (world[1] - chassis[:, 3:6].double()).float(),
+                                               atol=1e-5, rtol=0)
+                td = env.step(td)["next"]
+                trajectory.append(env.task.ball_state(env.physics)[0].clone())
+        balls[frame] = torch.stack(trajectory)
+        env.close()
+    assert (balls["world"][-1] - balls["world"][0]).norm(dim=-1).min() > 0.3  # the ball moved
+    torch.testing.assert_close(balls["base"], balls["world"], atol=1e-3, rtol=0)
+
+
+def test_the_episode_ends_when_the_base_strays_beyond_base_reach():
+    env = _env("hcl_mounted", "hcl_mounted", batch_size=2, base_reach=0.5, catch_point=(1.5, 0.0, 1.1))
+    drive = env.action_spec.zero()
+    drive["base", keys.ACTION][0, 0] = 1.0  # simulation 0 drives forward, 1 stays
+    rollout = env.rollout(40, policy=lambda td: td.update(drive), break_when_any_done=False)
+    terminated = rollout["next", keys.TERMINATED][..., 0]
+    end = int(terminated[0].int().argmax())
+    assert terminated[0].any() and rollout["next", "base", keys.JOINT_POS][0, end, 0] > 0.5
+    assert rollout["next", "base", keys.JOINT_POS][0, end - 1, 0] <= 0.5
+    env.close()
+
+
 def test_the_ball_drops_without_a_catch():
     env = _env("kuka", "kuka", batch_size=8, time_limit=150, catch_point=(1.5, 0.0, 1.1))  # out of the palms' way
     still = env.action_spec.zero()
@@ -163,6 +203,10 @@ def test_bad_basket_ball_settings_are_refused():
         BasketBall({"left": load_robot_config("hcl"), "right": load_robot_config("hcl")})
     with pytest.raises(TaskInterfaceError, match="limb 'left' takes arm or virtual"):
         BasketBall({"left": load_robot_config("leg_type1"), "right": load_robot_config("kuka")})
+    with pytest.raises(ValueError, match="ball_frame must be one of"):
+        BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, ball_frame="chassis")
+    with pytest.raises(ValueError, match="base_reach must be > 0"):
+        BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, base_reach=0.0)
     with pytest.raises(ValueError, match="flight_time needs 0 < low <= high"):
         BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, flight_time=(1.0, 0.5))
     with pytest.raises(ValueError, match=r"ready point of limb 'left' \(robot 'kuka'\).*out of reach"):

@@ -14,6 +14,7 @@ ball_mass: 0.3                # kg
 drop_height: 0.6              # m: the episode ends below it; the `kept` metric counts steps above (Table 5)
 hand_reach: 1.05              # m: the episode ends when a palm strays farther from its mount (virtual hands)
 base_reach: null              # m: the episode ends when the base strays farther from its start; null: it may roam
+ball_frame: world             # the task observation's frame; base: the ball relative to the chassis
 throw_from: [1.2, 0.0, 1.0]   # m, world frame (the base starts at the origin, facing +x)
 throw_spread: 0.3             # m, random lateral shift of the start
 catch_point: [0.3, 0.0, 1.1] # m, centre of the region the ball is thrown through

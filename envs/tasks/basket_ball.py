@@ -67,6 +67,7 @@ HANDS = ("left", "right")
 BASE = "base"
 BALL = "ball"
 PALM = "gripper"  # the tool geom each hand holds
+BALL_FRAMES = ("world", "base")
 
 
 def ballistic_landing(ball: torch.Tensor, velocity: torch.Tensor, height: torch.Tensor, gravity: float) -> torch.Tensor:
@@ -124,6 +125,8 @@ class BasketBall(Task):
         hand_reach: the episode ends when a palm is farther than this from its mount (m).
         base_reach: the episode ends when the base is farther than this from where it started,
             horizontally (m); None: it may roam.
+        ball_frame: the task observation's frame: ``"world"``, or ``"base"``, the ball's position
+            and velocity relative to the chassis (world axes: the base does not turn).
     """
 
     name = "basket_ball"
@@ -155,6 +158,7 @@ class BasketBall(Task):
         hand_reach: float = 1.05,
         intercept_scale: float = 0.5,
         base_reach: float | None = None,
+        ball_frame: str = "world",
     ):
         hands = {}
         for limb, config in robots.items():
@@ -174,6 +178,9 @@ class BasketBall(Task):
         if base_reach is not None and base_reach <= 0:
             raise ValueError(f"base_reach must be > 0 or None, got {base_reach}")
         self.base_reach = None if base_reach is None else float(base_reach)
+        if ball_frame not in BALL_FRAMES:
+            raise ValueError(f"ball_frame must be one of {BALL_FRAMES}, got {ball_frame!r}")
+        self.ball_frame = ball_frame
         # Where a caught ball sits, above the palms' midpoint.
         self.seat_offset = torch.tensor([0.0, 0.0, float(hand_size[2]) + float(ball_radius)], dtype=torch.float64)
         self.ball_radius, self.ball_mass, self.drop_height = float(ball_radius), float(ball_mass), float(drop_height)
@@ -271,7 +278,14 @@ class BasketBall(Task):
         return physics.qpos[:, self._ball_qpos.start + 2] >= self.drop_height
 
     def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
-        return torch.cat(self.ball_state(physics), dim=1)
+        ball, velocity = self.ball_state(physics)
+        if self.ball_frame == "base":
+            base = self.limbs[-1]
+            chassis = self._poses[-1](physics)[0]
+            chassis_velocity = torch.zeros_like(velocity)
+            chassis_velocity[:, :2] = torch.from_numpy(physics.qvel[:, base.dof_indices])
+            ball, velocity = ball - chassis, velocity - chassis_velocity
+        return torch.cat((ball, velocity), dim=1)
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         up = torch.from_numpy(self._up(physics)).to(torch.float64)
