@@ -16,6 +16,9 @@ task:
   # The intercept term in place of the approach term: it pays all through a throw for the palms
   # being under where the ball will come down (results/basket_ball/README.md, correlated noise).
   reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.0, intercept: 1.0}
+  # The ball relative to the chassis: in the world frame a caught ball moves with the base, and a
+  # policy that drives the base along the ball's velocity (as a catch asks) then drives away with it.
+  ball_frame: base
 env:
   batch_size: 256
 ppo:
