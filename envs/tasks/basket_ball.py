@@ -26,7 +26,10 @@ meet the ball together, and exploration noise drifts them apart.
 An episode throws the ball from ``throw_from`` (plus a random lateral shift) so that it passes
 through a random catch point near ``catch_point`` after a random flight time; the robot has to
 drive under it and keep it on its palms. Task observation (6-D): the ball's position and
-velocity, world frame. Reward: Eq. 14 as two terms, ``alive`` (1 per step, weight alpha) and
+velocity, in the world frame or, with ``ball_frame="base"``, relative to the chassis (the Table 5
+experiment's choice: in the world frame a caught ball moves with the base, and PPO's policies,
+which drive the base along the ball's velocity to meet it, drove off with the ball at full
+speed). Reward: Eq. 14 as two terms, ``alive`` (1 per step, weight alpha) and
 ``ball_still`` (``exp(-|v_ball|)``), and a third, ``approach`` = ``exp(-(d / approach_scale)^2)``
 with ``d`` the distance from the ball to where a caught ball sits (above the palms' midpoint).
 The authors' code rewarded the ball's nearness to the body, unbounded (``0.1 + 1 / (0.5 d^2)``,
@@ -35,15 +38,17 @@ weight in config (0 gives Eq. 14 alone). It only acts in the last moments of a t
 catch, and tells a policy where the ball must come down. A fourth, ``intercept`` =
 ``exp(-(m / intercept_scale)^2)``, with ``m`` the distance from the seat to where the ball will
 come down through the seat's height (:meth:`BasketBall.landing`), acts all through a throw; its
-weight is 0 by default, since it did not teach PPO to catch (``results/basket_ball/README.md``).
-The episode terminates when the ball falls below ``drop_height`` (that step earns nothing) and
-when a hand is farther than ``hand_reach`` from its mount: no arm can be, and a virtual hand must
+weight is 0 by default and 1 in the Table 5 experiment, in place of ``approach``.
+The episode terminates when the ball falls below ``drop_height`` (that step earns nothing), when
+the base strays beyond ``base_reach`` of its start (if set), and when a hand is farther than
+``hand_reach`` from its mount: no arm can be, and a virtual hand must
 stay within an arm's reach (one that may roam keeps the ball "up" by flying off with it). Joint
 limits on the virtual hands would bound them too, but trap them: a hand pushed against a limit
 moves the same whatever the command, so nothing brings the command back (PPO's HCL policies ended
 with their hands pinned there, away from the ball). Metric ``kept``: 1 per step with the ball
-above ``drop_height`` (Table 5). What PPO learns here, that it is less than doing nothing, and
-that a hand-written task module (:mod:`unn_rl.modules.basket_catcher`) catches every throw, is in
+above ``drop_height`` (Table 5). What PPO learns here (nothing with white exploration noise,
+to catch with noise correlated in time, :mod:`unn_rl.exploration`), and a hand-written task
+module that catches every throw (:mod:`unn_rl.modules.basket_catcher`), are in
 ``results/basket_ball/README.md``.
 """
 from __future__ import annotations
