@@ -3,6 +3,7 @@
 One command, from the repository root (nothing else running)::
 
     python -m benchmarks.ppo_phases            # batch 256, 6 PPO batches, the first one not counted
+    python -m benchmarks.ppo_phases --noise-time-constant 0.5   # correlated exploration noise
 
 It builds the same parts :func:`unn_rl.ppo.train` uses (the collector over the batched env, GAE,
 ClipPPOLoss on :func:`~unn_rl.ppo.loss_actor`, Adam) and times each phase of a batch: collection,
@@ -23,12 +24,13 @@ from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 
 from benchmarks.ppo_runs import make_tennis_env, table1_ppo_settings
+from unn_rl.exploration import noise_correlation
 from unn_rl.modes import UNNMode, make_mode_policy
 from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_threads
 
 
 def phase_times(batch: int, batches: int, update_threads: int | None = None, compile_policy: bool = False,
-                compile_loss: bool = False) -> dict[str, float]:
+                compile_loss: bool = False, noise_time_constant_s: float = 0.0) -> dict[str, float]:
     """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one.
 
     Args:
@@ -38,6 +40,8 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
         compile_policy: let the collector ``torch.compile`` the collection policy (its
             ``compile_policy`` option); the first, uncounted batch pays for the compilation.
         compile_loss: ``torch.compile`` the loss module (the backward is compiled with it).
+        noise_time_constant_s: ``ppo.noise_time_constant_s``, the exploration noise's time
+            constant (0: white).
     """
     env = make_tennis_env(batch)
     threads = env.physics.nthread if update_threads is None else update_threads
@@ -49,7 +53,8 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
     loss_forward = torch.compile(loss_module, dynamic=False) if compile_loss else loss_module
     params = list(policy.trainable) + list(critic.parameters())
     optimizer = torch.optim.Adam(params, lr=cfg.lr, eps=1e-5)
-    collector = Collector(env, collection_policy(policy.actor), frames_per_batch=cfg.frames_per_batch,
+    correlation = noise_correlation(noise_time_constant_s, env.control_rate)
+    collector = Collector(env, collection_policy(policy.actor, correlation), frames_per_batch=cfg.frames_per_batch,
                           total_frames=cfg.total_frames, auto_register_policy_transforms=False,
                           compile_policy={"dynamic": False} if compile_policy else None)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
@@ -109,9 +114,12 @@ def main(argv: list[str] | None = None) -> None:
                         help="torch threads of the update phases (0: the collection's 1); default: the physics threads")
     parser.add_argument("--compile-policy", action="store_true", help="torch.compile the collection policy")
     parser.add_argument("--compile-loss", action="store_true", help="torch.compile the PPO loss")
+    parser.add_argument("--noise-time-constant", type=float, default=0.0,
+                        help="s, exploration noise correlated in time (ppo.noise_time_constant_s); 0: white")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
-    figures = phase_times(args.batch, args.batches, args.update_threads, args.compile_policy, args.compile_loss)
+    figures = phase_times(args.batch, args.batches, args.update_threads, args.compile_policy, args.compile_loss,
+                          args.noise_time_constant)
     print(json.dumps({name: round(value, 1) for name, value in figures.items()}))
 
 
