@@ -83,6 +83,11 @@ def make_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueO
     return ValueOperator(mlp, in_keys=in_keys)
 
 
+def _distribution_index(modules: Sequence) -> int:
+    """Where the trained stage's distribution (the pipeline's last probabilistic module) is."""
+    return max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
+
+
 def loss_actor(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
     """The span of the pipeline that PPO's loss runs, sharing its modules and parameters.
 
@@ -94,7 +99,7 @@ def loss_actor(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorD
     the batch was collected: :func:`collection_policy` keeps those outputs in the batch.
     """
     modules = list(actor.module)
-    last = max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
+    last = _distribution_index(modules)
     first = next(i for i, module in enumerate(modules) if any(p.requires_grad for p in module.parameters()))
     return ProbabilisticTensorDictSequential(*modules[first: last + 1])
 
@@ -117,7 +122,7 @@ def collection_policy(actor: ProbabilisticTensorDictSequential, correlation: flo
     if not kept and not correlation:
         return actor
     if correlation:
-        last = max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
+        last = _distribution_index(modules)
         modules.insert(last + 1, CorrelatedSample(modules[last], correlation))
     return ProbabilisticTensorDictSequential(*modules, selected_out_keys=[*actor.out_keys, *kept])
 
