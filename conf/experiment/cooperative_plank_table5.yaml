@@ -16,10 +16,14 @@ task:
 env:
   batch_size: 256
 ppo:
-  total_frames: 327680        # 20 batches of 16384 frames per original run (the paper: millions)
+  total_frames: 4915200       # 300 batches of 16384 frames per original run
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
+  # Exploration noise correlated over 0.5 s (unn_rl/exploration.py): with white noise the UNN's
+  # zero-shot transfer to G3-G2 kept 40% of its original, with this 64%
+  # (results/cooperative_plank/README.md).
+  noise_time_constant_s: 0.5
 eval:
   episodes: 100
   batch_size: 100             # one batch of simulations for all test episodes
