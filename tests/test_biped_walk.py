@@ -58,6 +58,28 @@ def test_observation_matches_mujoco_and_distance_is_displacement():
     env.close()
 
 
+@pytest.mark.parametrize("unit", [1.0, 0.1])
+def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
+    env = _env("leg_type1", "leg_type1", batch_size=1, length_unit=unit)
+    td = env.reset()
+    start_height = env.physics.data_for(0).xpos[env.model.body(PELVIS).id][2]
+    generator = torch.Generator().manual_seed(1)
+    for _ in range(10):
+        for limb in env.limbs:
+            td[limb.name, keys.ACTION] = torch.rand(1, limb.action_dim, generator=generator) * 2 - 1
+        td = env.step(td)["next"]
+    data = env.physics.data_for(0)
+    pelvis = env.model.body(PELVIS).id
+    velocity = np.zeros(6)
+    mujoco.mj_objectVelocity(env.model, data, mujoco.mjtObj.mjOBJ_BODY, pelvis, velocity, 0)
+    x, y, z = data.xpos[pelvis]
+    assert abs(z - start_height) > 1e-3 and abs(y) > 1e-4  # the terms below are not at their maxima
+    assert td[INFO, "forward"].item() == pytest.approx(max(velocity[3], 0.0) / unit, abs=1e-3)
+    assert td[INFO, "lateral"].item() == pytest.approx(np.exp(-abs(y) / unit), abs=1e-4)
+    assert td[INFO, "height"].item() == pytest.approx(np.exp(-abs(z - start_height) / unit), abs=1e-4)
+    env.close()
+
+
 def test_stance_puts_the_lower_foot_on_the_floor():
     env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0)
     env.reset()
@@ -74,6 +96,8 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match="posture for robot 'leg_type2' needs 4 values"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type2")},
                   posture={"leg_type2": [0.0, 0.0, -1.0]})
+    with pytest.raises(ValueError, match="length_unit must be a positive length"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, length_unit=0)
 
 
 def test_unn_drives_both_legs_with_the_shipped_modules():

@@ -15,8 +15,10 @@ Task observation (11-D, world frame, paper 3.6): pelvis position relative to the
 pelvis lateral offset from the platform's axis (1).
 
 Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0), ``lateral`` = exp(-|P_l|), ``height`` =
-exp(-|P_v - P_v0|) with P_v0 the start height. Metric: ``distance``, the pelvis's forward
-displacement over the step (m); summed over an episode it is the distance walked.
+exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit`` metres (1: in
+metres; the authors' Unity biped is about ten times ours, so 0.1 puts Eqs. 11-13 in its units).
+Metric: ``distance``, the pelvis's forward displacement over the step (m); summed over an episode
+it is the distance walked.
 """
 from __future__ import annotations
 
@@ -85,6 +87,7 @@ class BipedWalk(Task):
         platform_halfwidth: the episode ends when the pelvis leaves |y| < this (m).
         reset_noise: half-range (rad) of the uniform noise added to the stance joint positions.
         sole_size: half-sizes (m) of each foot's flat sole: length, width, thickness.
+        length_unit: the length (m) the reward measures positions and speeds in.
     """
 
     name = "biped_walk"
@@ -109,6 +112,7 @@ class BipedWalk(Task):
         platform_halfwidth: float = 1.0,
         reset_noise: float = 0.05,
         sole_size: Sequence[float] = (0.07, 0.035, 0.008),
+        length_unit: float = 1.0,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -123,6 +127,9 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk stance_depth must be in (0, 1) (a fraction of the reach), got {stance_depth}")
         if not 0 < fall_fraction < 1:
             raise ValueError(f"biped_walk fall_fraction must be in (0, 1), got {fall_fraction}")
+        if not length_unit > 0:
+            raise ValueError(f"biped_walk length_unit must be a positive length in metres, got {length_unit}")
+        self.length_unit = length_unit
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
@@ -208,9 +215,10 @@ class BipedWalk(Task):
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         pos, _, vel, _ = self.pelvis(physics)
+        pos, vel = pos / self.length_unit, vel / self.length_unit
         return {"forward": torch.from_numpy(np.maximum(vel[:, 0], 0.0)),
                 "lateral": torch.from_numpy(np.exp(-np.abs(pos[:, 1]))),
-                "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height)))}
+                "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit)))}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         x = physics.qpos[:, self._qpos.start].copy()
