@@ -80,6 +80,20 @@ def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
     env.close()
 
 
+def test_a_tilted_pelvis_ends_the_episode_only_past_fall_tilt():
+    env = _env("leg_type1", "leg_type1", batch_size=3, fall_tilt=0.3)
+    env.reset()
+    qpos = env.physics.qpos.copy()
+    quat = env.model.joint(PELVIS).qposadr[0] + 3
+    for i, angle in enumerate((0.0, 0.25, 0.35)):  # pitch about y, the pelvis kept at its height
+        qpos[i, quat:quat + 4] = [np.cos(angle / 2), 0.0, np.sin(angle / 2), 0.0]
+    env.physics.reset(np.arange(3), qpos=qpos)
+    assert env.task.terminated(env.physics).tolist() == [False, False, True]
+    env.task.fall_tilt = None
+    assert not env.task.terminated(env.physics).any()
+    env.close()
+
+
 def test_stance_puts_the_lower_foot_on_the_floor():
     env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0)
     env.reset()
@@ -96,6 +110,8 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match="posture for robot 'leg_type2' needs 4 values"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type2")},
                   posture={"leg_type2": [0.0, 0.0, -1.0]})
+    with pytest.raises(ValueError, match="fall_tilt must be an angle"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, fall_tilt=-1)
     with pytest.raises(ValueError, match="length_unit must be a positive length"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, length_unit=0)
 

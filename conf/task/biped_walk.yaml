@@ -11,6 +11,7 @@ hip_width: 0.12               # m
 pelvis_size: [0.08, 0.16, 0.04]  # m, half length, width, height
 pelvis_mass: 4.0              # kg
 fall_fraction: 0.6            # the episode ends below this fraction of the start height
+fall_tilt: null               # rad: the episode ends when the pelvis tilts more than this (null: never)
 platform_halfwidth: 1.0       # m: leaving |y| < this ends the episode
 reset_noise: 0.05             # rad, uniform noise on the stance joint positions
 sole_size: [0.07, 0.035, 0.008]  # m, half length, width, thickness of each flat sole

@@ -8,7 +8,8 @@ Episode start: the pelvis level at the origin, each leg in its stance: the foot 
 (a fraction of the leg's reach) straight under the hip, solved by IK biased towards the leg's
 ``posture`` (the knee-back, semi-folded bias of paper 4.2), plus uniform joint noise; the pelvis
 height puts the lower foot on the floor. The episode terminates when the pelvis falls below
-``fall_fraction`` of its start height or leaves the platform (|y| > ``platform_halfwidth``).
+``fall_fraction`` of its start height, tilts more than ``fall_tilt`` from level (if set) or leaves
+the platform (|y| > ``platform_halfwidth``).
 
 Task observation (11-D, world frame, paper 3.6): pelvis position relative to the centre of mass
 (3), pelvis linear velocity (3), pelvis angular velocity (3), pelvis height above the floor (1),
@@ -84,6 +85,8 @@ class BipedWalk(Task):
         pelvis_size: half-sizes (m) of the pelvis box: length, width, height.
         pelvis_mass: kg.
         fall_fraction: the episode ends when the pelvis is below this fraction of its start height.
+        fall_tilt: the episode ends when the pelvis's up axis tilts more than this (rad) from the
+            vertical; None: no tilt test.
         platform_halfwidth: the episode ends when the pelvis leaves |y| < this (m).
         reset_noise: half-range (rad) of the uniform noise added to the stance joint positions.
         sole_size: half-sizes (m) of each foot's flat sole: length, width, thickness.
@@ -109,6 +112,7 @@ class BipedWalk(Task):
         pelvis_size: Sequence[float] = (0.08, 0.16, 0.04),
         pelvis_mass: float = 4.0,
         fall_fraction: float = 0.6,
+        fall_tilt: float | None = None,
         platform_halfwidth: float = 1.0,
         reset_noise: float = 0.05,
         sole_size: Sequence[float] = (0.07, 0.035, 0.008),
@@ -129,7 +133,9 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk fall_fraction must be in (0, 1), got {fall_fraction}")
         if not length_unit > 0:
             raise ValueError(f"biped_walk length_unit must be a positive length in metres, got {length_unit}")
-        self.length_unit = length_unit
+        if fall_tilt is not None and not 0 < fall_tilt < np.pi:
+            raise ValueError(f"biped_walk fall_tilt must be an angle in (0, pi) radians or null, got {fall_tilt}")
+        self.length_unit, self.fall_tilt = length_unit, fall_tilt
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
@@ -227,5 +233,8 @@ class BipedWalk(Task):
         return {"distance": torch.from_numpy(distance)}
 
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
-        pos = physics.qpos[:, self._qpos]
-        return (pos[:, 2] < self.fall_fraction * self.start_height) | (np.abs(pos[:, 1]) > self.platform_halfwidth)
+        pos, rot, _, _ = self.pelvis(physics)
+        fallen = (pos[:, 2] < self.fall_fraction * self.start_height) | (np.abs(pos[:, 1]) > self.platform_halfwidth)
+        if self.fall_tilt is not None:
+            fallen |= rot[:, 2, 2] < np.cos(self.fall_tilt)  # the pelvis's z axis against the world's
+        return fallen
