@@ -233,8 +233,9 @@ class BipedWalk(Task):
         return {"distance": torch.from_numpy(distance)}
 
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
-        pos, rot, _, _ = self.pelvis(physics)
+        pos = physics.qpos[:, self._qpos]
         fallen = (pos[:, 2] < self.fall_fraction * self.start_height) | (np.abs(pos[:, 1]) > self.platform_halfwidth)
         if self.fall_tilt is not None:
+            _, rot, _, _ = self.pelvis(physics)
             fallen |= rot[:, 2, 2] < np.cos(self.fall_tilt)  # the pelvis's z axis against the world's
         return fallen
