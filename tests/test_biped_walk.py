@@ -23,9 +23,10 @@ def _env(left, right, batch_size=4, **kwargs):
     return UNNEnv(BipedWalk(robots, **kwargs), batch_size=batch_size, nthread=1)
 
 
-@pytest.mark.parametrize("left, right", PAIRINGS, ids=["-".join(p) for p in PAIRINGS])
-def test_specs_and_random_episode(left, right):
-    env = _env(left, right)
+@pytest.mark.parametrize("left, right, planar", [(*p, False) for p in PAIRINGS] + [("leg_type1", "leg_type2", True)],
+                         ids=["-".join(p) for p in PAIRINGS] + ["leg_type1-leg_type2-planar"])
+def test_specs_and_random_episode(left, right, planar):
+    env = _env(left, right, planar=planar)
     check_env_specs(env)
     assert env.observation_spec[keys.TASK_OBS].shape[-1] == 11  # paper 3.6
     rollout = env.rollout(100, break_when_any_done=False)
@@ -35,8 +36,9 @@ def test_specs_and_random_episode(left, right):
     env.close()
 
 
-def test_observation_matches_mujoco_and_distance_is_displacement():
-    env = _env("leg_type1", "leg_type2", batch_size=2)
+@pytest.mark.parametrize("planar", [False, True])
+def test_observation_matches_mujoco_and_distance_is_displacement(planar):
+    env = _env("leg_type1", "leg_type2", batch_size=2, planar=planar)
     td = env.reset()
     generator = torch.Generator().manual_seed(0)
     distance = torch.zeros(2)
@@ -55,6 +57,8 @@ def test_observation_matches_mujoco_and_distance_is_displacement():
     np.testing.assert_allclose(obs[6:9], velocity[:3], atol=1e-4)
     np.testing.assert_allclose(obs[9:], data.xpos[pelvis][[2, 1]], atol=1e-5)
     assert distance[0].item() == pytest.approx(data.xpos[pelvis][0], abs=1e-5)  # every episode starts at x = 0
+    if planar:  # held in the sagittal plane, pitching only
+        assert data.xpos[pelvis][1] == 0 and abs(velocity[1]) > 1e-3 and velocity[0] == velocity[2] == 0
     env.close()
 
 
@@ -80,13 +84,17 @@ def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
     env.close()
 
 
-def test_a_tilted_pelvis_ends_the_episode_only_past_fall_tilt():
-    env = _env("leg_type1", "leg_type1", batch_size=3, fall_tilt=0.3)
+@pytest.mark.parametrize("planar", [False, True])
+def test_a_tilted_pelvis_ends_the_episode_only_past_fall_tilt(planar):
+    env = _env("leg_type1", "leg_type1", batch_size=3, fall_tilt=0.3, planar=planar)
     env.reset()
     qpos = env.physics.qpos.copy()
-    quat = env.model.joint(PELVIS).qposadr[0] + 3
     for i, angle in enumerate((0.0, 0.25, 0.35)):  # pitch about y, the pelvis kept at its height
-        qpos[i, quat:quat + 4] = [np.cos(angle / 2), 0.0, np.sin(angle / 2), 0.0]
+        if planar:
+            qpos[i, env.model.joint(f"{PELVIS}_pitch").qposadr[0]] = angle
+        else:
+            quat = env.model.joint(PELVIS).qposadr[0] + 3
+            qpos[i, quat:quat + 4] = [np.cos(angle / 2), 0.0, np.sin(angle / 2), 0.0]
     env.physics.reset(np.arange(3), qpos=qpos)
     assert env.task.terminated(env.physics).tolist() == [False, False, True]
     env.task.fall_tilt = None

@@ -15,4 +15,5 @@ fall_tilt: null               # rad: the episode ends when the pelvis tilts more
 platform_halfwidth: 1.0       # m: leaving |y| < this ends the episode
 reset_noise: 0.05             # rad, uniform noise on the stance joint positions
 sole_size: [0.07, 0.035, 0.008]  # m, half length, width, thickness of each flat sole
+planar: false                 # true: the pelvis moves only in the sagittal x-z plane and pitches (no lateral balance)
 length_unit: 1.0              # m: the reward's unit of length (0.1: the authors' Unity scale, about 10x ours)

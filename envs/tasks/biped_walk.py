@@ -1,6 +1,7 @@
 """Biped Walk (paper 3.6): a pelvis on two legs walks along a platform, forward along +x.
 
-The pelvis is a free body; each leg (any leg robot, the two may differ) hangs from a hip site under
+The pelvis is a free body (or, with ``planar``, a body that only moves in the sagittal x-z plane and
+pitches about y, as dm_control's walker does); each leg (any leg robot, the two may differ) hangs from a hip site under
 it and is its own limb, so its effector state and command are expressed in the pelvis frame, as on
 the Reacher the leg modules were trained on. One task module sets both feet's commands (Fig. 5).
 
@@ -41,6 +42,9 @@ from unn_rl.modules.rotations import matrix_to_quat, quat_to_matrix
 LIMBS = ("left", "right")
 PELVIS = "pelvis"
 _ORIGIN_SITE = "com_origin"  # a site at the origin of every massive leg body, for the centre of mass
+# The planar pelvis's joints, in order: slides along world x and z, then the pitch hinge.
+_PLANAR_JOINTS = {"x": (mujoco.mjtJoint.mjJNT_SLIDE, [1, 0, 0]), "z": (mujoco.mjtJoint.mjJNT_SLIDE, [0, 0, 1]),
+                  "pitch": (mujoco.mjtJoint.mjJNT_HINGE, [0, 1, 0])}
 
 
 class _Stance:
@@ -91,6 +95,8 @@ class BipedWalk(Task):
         reset_noise: half-range (rad) of the uniform noise added to the stance joint positions.
         sole_size: half-sizes (m) of each foot's flat sole: length, width, thickness.
         length_unit: the length (m) the reward measures positions and speeds in.
+        planar: hold the pelvis in the sagittal plane: it slides along x and z and pitches about
+            y (no roll, yaw or sideways motion), which takes lateral balance out of the task.
     """
 
     name = "biped_walk"
@@ -117,6 +123,7 @@ class BipedWalk(Task):
         reset_noise: float = 0.05,
         sole_size: Sequence[float] = (0.07, 0.035, 0.008),
         length_unit: float = 1.0,
+        planar: bool = False,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -135,7 +142,7 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk length_unit must be a positive length in metres, got {length_unit}")
         if fall_tilt is not None and not 0 < fall_tilt < np.pi:
             raise ValueError(f"biped_walk fall_tilt must be an angle in (0, pi) radians or null, got {fall_tilt}")
-        self.length_unit, self.fall_tilt = length_unit, fall_tilt
+        self.length_unit, self.fall_tilt, self.planar = length_unit, fall_tilt, planar
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
@@ -148,8 +155,14 @@ class BipedWalk(Task):
         arena = make_arena_spec(name="biped_walk", robots_touch_floor=True)
         # The platform: a long strip along +x (the plane collides everywhere; its size is what is drawn).
         arena.geom("floor").size = [100.0, self.platform_halfwidth, 0.1]
-        pelvis = arena.worldbody.add_body(name=PELVIS, pos=[0, 0, 1.0])
-        pelvis.add_freejoint(name=PELVIS)
+        if self.planar:
+            # The slides' coordinates are the pelvis's world x and z: the body sits at the origin.
+            pelvis = arena.worldbody.add_body(name=PELVIS, pos=[0, 0, 0])
+            for joint, (kind, axis) in _PLANAR_JOINTS.items():
+                pelvis.add_joint(name=f"{PELVIS}_{joint}", type=kind, axis=axis)
+        else:
+            pelvis = arena.worldbody.add_body(name=PELVIS, pos=[0, 0, 1.0])
+            pelvis.add_freejoint(name=PELVIS)
         pelvis.add_geom(name=PELVIS, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(self.pelvis_size),
                         mass=self.pelvis_mass, rgba=[0.35, 0.35, 0.4, 1], contype=ROBOT_CONTYPE,
                         conaffinity=ROBOT_CONAFFINITY)
@@ -172,9 +185,11 @@ class BipedWalk(Task):
 
     def bind(self, model, limbs, batch_size):
         super().bind(model, limbs, batch_size)
-        joint = model.joint(PELVIS)
-        self._qpos = slice(joint.qposadr[0], joint.qposadr[0] + 7)
-        self._qvel = slice(joint.dofadr[0], joint.dofadr[0] + 6)
+        # The pelvis's joints are adjacent: one free joint, or the planar slides and hinge in order.
+        joint = model.joint(f"{PELVIS}_{next(iter(_PLANAR_JOINTS))}" if self.planar else PELVIS)
+        nq, nv = (len(_PLANAR_JOINTS),) * 2 if self.planar else (7, 6)
+        self._qpos = slice(joint.qposadr[0], joint.qposadr[0] + nq)
+        self._qvel = slice(joint.dofadr[0], joint.dofadr[0] + nv)
         # Centre of mass in the pelvis frame: each leg body's origin by FK, plus its own CoM offset.
         pelvis_id = model.body(PELVIS).id
         self._com_chains = []
@@ -190,7 +205,7 @@ class BipedWalk(Task):
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
-        qpos[:, self._qpos] = [0.0, 0.0, self.start_height, 1.0, 0.0, 0.0, 0.0]
+        qpos[:, self._qpos] = [0.0, self.start_height, 0.0] if self.planar else [0.0, 0.0, self.start_height, 1.0, 0.0, 0.0, 0.0]
         for limb in self.limbs:
             stance = self.stances[limb.name]
             noise = np.stack([rng.uniform(-self.reset_noise, self.reset_noise, len(stance.qpos)) for rng in rngs])
@@ -201,6 +216,13 @@ class BipedWalk(Task):
     def pelvis(self, physics: BatchedPhysics) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Pelvis position, rotation matrix, linear and angular velocity (world frame) of every simulation."""
         qpos, qvel = physics.qpos[:, self._qpos], physics.qvel[:, self._qvel]
+        if self.planar:
+            (x, z, pitch), (vx, vz, pitch_rate) = qpos.T, qvel.T
+            zero, one, cos, sin = np.zeros_like(x), np.ones_like(x), np.cos(pitch), np.sin(pitch)
+            rot = np.stack([np.stack([cos, zero, sin], -1), np.stack([zero, one, zero], -1),
+                            np.stack([-sin, zero, cos], -1)], -2)
+            return (np.stack([x, zero, z], -1), rot, np.stack([vx, zero, vz], -1),
+                    np.stack([zero, pitch_rate, zero], -1))
         rot = quat_to_matrix(torch.from_numpy(qpos[:, 3:7])).numpy()
         # A free joint's angular velocity is in the body frame.
         return qpos[:, :3], rot, qvel[:, :3], np.einsum("bij,bj->bi", rot, qvel[:, 3:])
@@ -233,8 +255,10 @@ class BipedWalk(Task):
         return {"distance": torch.from_numpy(distance)}
 
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
-        pos = physics.qpos[:, self._qpos]
-        fallen = (pos[:, 2] < self.fall_fraction * self.start_height) | (np.abs(pos[:, 1]) > self.platform_halfwidth)
+        qpos = physics.qpos[:, self._qpos]
+        fallen = qpos[:, 1 if self.planar else 2] < self.fall_fraction * self.start_height
+        if not self.planar:
+            fallen |= np.abs(qpos[:, 1]) > self.platform_halfwidth
         if self.fall_tilt is not None:
             _, rot, _, _ = self.pelvis(physics)
             fallen |= rot[:, 2, 2] < np.cos(self.fall_tilt)  # the pelvis's z axis against the world's
