@@ -1,8 +1,8 @@
 # @package _global_
 # Biped Walk, Table 2's rows on a planar biped: the pelvis held in the sagittal plane (no lateral
 # balance), Eqs. 11-13 in the authors' length unit, a stricter fall test and a tilt test. With
-# Table 2's own settings (biped_table2) no learner walked; with these the UNN original hops forward
-# (results/biped/README.md, "A planar biped"). One process per seed:
+# Table 2's own settings (biped_table2) no learner walked; with these both originals move forward
+# in crouched shuffles, no gait (results/biped/README.md, "A planar biped"). One process per seed:
 #   python train.py -m experiment=biped_planar env.nthread=1 env.seed=<seed>
 #   python -m unn_rl.report multirun/biped_planar --out results/biped/planar --title "Biped Walk, planar"
 defaults:

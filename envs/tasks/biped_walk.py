@@ -1,9 +1,10 @@
 """Biped Walk (paper 3.6): a pelvis on two legs walks along a platform, forward along +x.
 
-The pelvis is a free body (or, with ``planar``, a body that only moves in the sagittal x-z plane and
-pitches about y, as dm_control's walker does); each leg (any leg robot, the two may differ) hangs from a hip site under
-it and is its own limb, so its effector state and command are expressed in the pelvis frame, as on
-the Reacher the leg modules were trained on. One task module sets both feet's commands (Fig. 5).
+The pelvis is a free body (or, with ``planar``, a body that only moves in the sagittal x-z plane
+and pitches about y, as dm_control's walker does); each leg (any leg robot, the two may differ)
+hangs from a hip site under it and is its own limb, so its effector state and command are
+expressed in the pelvis frame, as on the Reacher the leg modules were trained on. One task module
+sets both feet's commands (Fig. 5).
 
 Episode start: the pelvis level at the origin, each leg in its stance: the foot ``stance_depth``
 (a fraction of the leg's reach) straight under the hip, solved by IK biased towards the leg's
