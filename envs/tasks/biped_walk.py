@@ -38,7 +38,7 @@ from unn_rl.envs.robot_builder import EFFECTOR_SITE, ROBOT_CONAFFINITY, ROBOT_CO
 from unn_rl.envs.robot_config import RobotConfig
 from unn_rl.envs.tasks.base import Task
 from unn_rl.modules.kinematics import KinematicChain
-from unn_rl.modules.rotations import matrix_to_quat, quat_to_matrix
+from unn_rl.modules.rotations import axis_angle_to_matrix, matrix_to_quat, quat_to_matrix
 
 LIMBS = ("left", "right")
 PELVIS = "pelvis"
@@ -219,11 +219,10 @@ class BipedWalk(Task):
         qpos, qvel = physics.qpos[:, self._qpos], physics.qvel[:, self._qvel]
         if self.planar:
             (x, z, pitch), (vx, vz, pitch_rate) = qpos.T, qvel.T
-            zero, one, cos, sin = np.zeros_like(x), np.ones_like(x), np.cos(pitch), np.sin(pitch)
-            rot = np.stack([np.stack([cos, zero, sin], -1), np.stack([zero, one, zero], -1),
-                            np.stack([-sin, zero, cos], -1)], -2)
-            return (np.stack([x, zero, z], -1), rot, np.stack([vx, zero, vz], -1),
-                    np.stack([zero, pitch_rate, zero], -1))
+            axis = np.asarray(_PLANAR_JOINTS["pitch"][1], dtype=np.float64)
+            rot = axis_angle_to_matrix(torch.from_numpy(axis), torch.from_numpy(pitch)).numpy()
+            zero = np.zeros_like(x)
+            return np.stack([x, zero, z], -1), rot, np.stack([vx, zero, vz], -1), pitch_rate[:, None] * axis
         rot = quat_to_matrix(torch.from_numpy(qpos[:, 3:7])).numpy()
         # A free joint's angular velocity is in the body frame.
         return qpos[:, :3], rot, qvel[:, :3], np.einsum("bij,bj->bi", rot, qvel[:, 3:])
