@@ -13,6 +13,8 @@ embed in R^3), and this one puts that place as far from home as rotations go.
 """
 from __future__ import annotations
 
+import weakref
+
 import mujoco
 import numpy as np
 import torch
@@ -204,13 +206,33 @@ class KinematicChain(torch.nn.Module):
     def pose_and_jacobian(self, qpos: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Tip pose and the 6 x nv Jacobian (linear rows first, then angular, root frame).
 
+        A call on the very tensor of the previous call, unchanged since (same object, same
+        version), returns the previous result: in one policy step the limb's input module and its
+        DLS output module both read the step's joint positions. Tensors that require grad are
+        always computed afresh, so every backward has its own graph.
+
         Args:
             qpos: chain joint positions of shape (..., nq).
 
         Returns:
             Tip position (..., 3), rotation (..., 3, 3) and Jacobian (..., 6, nv).
         """
-        return self._kinematics(qpos.to(self.body_pos.dtype), jacobian=True)
+        memo = self.__dict__.get("_memo")
+        if memo is not None and memo[0]() is qpos and memo[1] == qpos._version:
+            return memo[2]
+        result = self._kinematics(qpos.to(self.body_pos.dtype), jacobian=True)
+        # Plain attribute, not a buffer: it is no part of the module's state.
+        self.__dict__["_memo"] = None if qpos.requires_grad else (weakref.ref(qpos), qpos._version, result)
+        return result
+
+    def _apply(self, fn, recurse=True):
+        self.__dict__["_memo"] = None  # a dtype or device change invalidates the stored result
+        return super()._apply(fn, recurse)
+
+    def __getstate__(self):
+        state = super().__getstate__()
+        state.pop("_memo", None)  # a weak reference does not pickle
+        return state
 
     def orientation_encoding(self, rot: torch.Tensor) -> torch.Tensor:
         """The continuous 3-D orientation encoding (see module docstring) of tip rotations."""

@@ -1,4 +1,7 @@
 """Torch FK against MuJoCo's own kinematics, for every shipped robot placed off the origin."""
+import copy
+import pickle
+
 import mujoco
 import numpy as np
 import pytest
@@ -106,3 +109,55 @@ def test_unknown_site_is_named():
     model = make_arena_spec().compile()
     with pytest.raises(ValueError, match="tip site 'nope'"):
         KinematicChain(model, "nope")
+
+
+def _kuka_chain(dtype=torch.float32) -> tuple[mujoco.MjModel, KinematicChain]:
+    arena = make_arena_spec()
+    robot = attach_robot(arena, load_robot_config("kuka"), "r/")
+    model = arena.compile()
+    return model, KinematicChain(model, robot.name(EFFECTOR_SITE), dtype=dtype)
+
+
+def test_pose_and_jacobian_reuses_the_result_of_the_same_unchanged_tensor():
+    model, chain = _kuka_chain()
+    rng = np.random.default_rng(3)
+    q = torch.tensor(np.array([random_state(model, rng)[chain.qpos_indices.numpy()] for _ in range(8)]),
+                     dtype=torch.float32)
+    first = chain.pose_and_jacobian(q)
+    assert all(a is b for a, b in zip(chain.pose_and_jacobian(q), first))
+    # The same values in another tensor are computed afresh, to the same figures.
+    again = chain.pose_and_jacobian(q.clone())
+    assert again[0] is not first[0]
+    for a, b in zip(again, first):
+        torch.testing.assert_close(a, b, rtol=0, atol=0)
+    # An in-place change of the tensor is seen.
+    q = q.clone()
+    before = chain.pose_and_jacobian(q)
+    q.add_(0.1)
+    after = chain.pose_and_jacobian(q)
+    fresh = chain.pose_and_jacobian(q.clone())
+    assert not torch.equal(after[0], before[0])
+    for a, b in zip(after, fresh):
+        torch.testing.assert_close(a, b, rtol=0, atol=0)
+
+
+def test_pose_and_jacobian_builds_a_graph_for_every_call_that_needs_one():
+    model, chain = _kuka_chain(torch.float64)
+    q = torch.tensor(random_state(model, np.random.default_rng(4))[chain.qpos_indices.numpy()], requires_grad=True)
+    grads = []
+    for _ in range(2):
+        _, _, jac = chain.pose_and_jacobian(q)
+        (grad,) = torch.autograd.grad(jac.sum(), q)
+        grads.append(grad)
+    torch.testing.assert_close(grads[0], grads[1], rtol=0, atol=0)
+
+
+def test_a_chain_copied_or_cast_after_a_call_computes_its_own_result():
+    model, chain = _kuka_chain()
+    q = torch.tensor(model.qpos0[chain.qpos_indices.numpy()], dtype=torch.float32)[None]
+    chain.pose_and_jacobian(q)
+    double = copy.deepcopy(chain).double()
+    assert double.pose_and_jacobian(q)[2].dtype == torch.float64
+    restored = pickle.loads(pickle.dumps(chain))
+    torch.testing.assert_close(restored.pose_and_jacobian(q)[2], chain.pose_and_jacobian(q)[2], rtol=0, atol=0)
+    assert chain.double().pose_and_jacobian(q)[2].dtype == torch.float64
