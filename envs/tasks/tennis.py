@@ -136,15 +136,21 @@ class Tennis(Task):
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos, qvel = physics.qpos[ids], physics.qvel[ids]
-        for row, rng in enumerate(rngs):
-            start = rng.uniform(self.serve_box[:, 0], self.serve_box[:, 1])
-            speed = rng.uniform(*self.serve_speed)
-            elevation, azimuth = rng.uniform(*self.serve_elevation), rng.uniform(*self.serve_azimuth)
-            direction = 1.0 if rng.uniform() < self.serve_to_wall else -1.0
-            qpos[row, self._ball_qpos] = start
-            qvel[row, self._ball_qvel] = speed * np.array(
-                [direction * np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)]
-            )
+        # A serve's seven uniform numbers (start x, y, z, speed, elevation, azimuth, direction), one
+        # call per simulation and the arithmetic on all of them at once: Tennis resets about a
+        # dozen simulations a step. numpy's uniform(low, high) is low + (high - low) * random(),
+        # so these are the numbers seven uniform() calls in that order would give.
+        u = np.array([rng.random(7) for rng in rngs]).reshape(len(rngs), 7)
+
+        def scaled(column, bounds):
+            return bounds[..., 0] + (bounds[..., 1] - bounds[..., 0]) * u[:, column]
+
+        speed, elevation, azimuth = scaled(3, self.serve_speed), scaled(4, self.serve_elevation), scaled(5, self.serve_azimuth)
+        direction = np.where(u[:, 6] < self.serve_to_wall, 1.0, -1.0)
+        qpos[:, self._ball_qpos] = scaled(slice(0, 3), self.serve_box)
+        qvel[:, self._ball_qvel] = speed[:, None] * np.stack(
+            [direction * np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)], axis=1
+        )
         physics.reset(ids, qpos=qpos, qvel=qvel)
         self.armed[ids] = False
         self._in_wall_contact[ids] = False
