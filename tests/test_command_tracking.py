@@ -7,7 +7,8 @@ from unn_rl.command_tracking import command_tracking
 def test_a_free_hcl_effector_carries_out_its_commands():
     # The untrained network's commands depend on the global generator: seeded, the test does not
     # depend on which tests ran before it (run after the pipeline tests, it drew commands of
-    # 0.023 m/s, where the 0.006 m/s lag of the first steps from rest is over a quarter).
+    # 0.023 m/s, and the first window's difference, 0.005-0.009 m/s over seeds 0-7 whatever the
+    # command, was over a quarter of that).
     torch.manual_seed(0)
     table = command_tracking(["task=tennis", "mode=hcl", "env.nthread=1"], steps=30, batch=4, windows=[0, 10])
     header, _, *rows = table.splitlines()
