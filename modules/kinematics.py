@@ -209,7 +209,8 @@ class KinematicChain(torch.nn.Module):
         A call on the very tensor of the previous call, unchanged since (same object, same
         version), returns the previous result: in one policy step the limb's input module and its
         DLS output module both read the step's joint positions. Tensors that require grad are
-        always computed afresh, so every backward has its own graph.
+        always computed afresh, so every backward has its own graph. Writes through a NumPy view
+        of a tensor leave its version as it was: pass a new tensor after those.
 
         Args:
             qpos: chain joint positions of shape (..., nq).
