@@ -71,6 +71,8 @@ class KinematicChain(torch.nn.Module):
         path.reverse()
 
         self.tip_site, self.root_body = tip_site, root_body
+        # pose_and_jacobian's last (weak reference to qpos, its version, result); no module state.
+        self._memo = None
         # The chain is a short program over bodies; its numbers are buffers so .to(device) applies.
         self._bodies: list[list[tuple[int, int, int]]] = []  # per body: (type, q offset, joint row)
         body_pos, body_rot, axes, anchors, qpos0 = [], [], [], [], []
@@ -218,22 +220,19 @@ class KinematicChain(torch.nn.Module):
         Returns:
             Tip position (..., 3), rotation (..., 3, 3) and Jacobian (..., 6, nv).
         """
-        memo = self.__dict__.get("_memo")
+        memo = self._memo
         if memo is not None and memo[0]() is qpos and memo[1] == qpos._version:
             return memo[2]
         result = self._kinematics(qpos.to(self.body_pos.dtype), jacobian=True)
-        # Plain attribute, not a buffer: it is no part of the module's state.
-        self.__dict__["_memo"] = None if qpos.requires_grad else (weakref.ref(qpos), qpos._version, result)
+        self._memo = None if qpos.requires_grad else (weakref.ref(qpos), qpos._version, result)
         return result
 
     def _apply(self, fn, recurse=True):
-        self.__dict__["_memo"] = None  # a dtype or device change invalidates the stored result
+        self._memo = None  # a dtype or device change invalidates the stored result
         return super()._apply(fn, recurse)
 
     def __getstate__(self):
-        state = super().__getstate__()
-        state.pop("_memo", None)  # a weak reference does not pickle
-        return state
+        return {**super().__getstate__(), "_memo": None}  # a weak reference does not pickle
 
     def orientation_encoding(self, rot: torch.Tensor) -> torch.Tensor:
         """The continuous 3-D orientation encoding (see module docstring) of tip rotations."""
