@@ -13,6 +13,13 @@ end only at the time limit, a batch of a few dozen steps would otherwise hold on
 phase of the episode (the approach, the grasp, the lift, ...) for every simulation, and PPO's
 critic and policy would be fit to each phase in turn.
 
+Actuator randomisation (training): each episode, every actuator's control is multiplied by a gain
+drawn uniformly from ``actuator_gains``, or is zero with probability ``actuator_lock_probability``
+(every robot here is velocity-servoed, so a zero control holds the joint). A task module trained so
+meets a robot that carries out its commands faster, slower or with fewer joints in every batch, and
+cannot rely on one robot's exact response to them. The draws come after the task's from the same
+per-simulation generator, so they do not depend on the batch either.
+
 Actions are checked before they reach MuJoCo: a missing key, a wrong shape, a non-floating dtype,
 another device or a NaN / infinite value raises :class:`ActionError` naming the key and the
 problem; values outside [-1, 1] are clipped and ``("info", "clipped_actions")`` counts them.
@@ -51,10 +58,19 @@ class UNNEnv(EnvBase):
         stagger: on a full reset, start simulation ``i``'s step count at a number drawn uniformly
             from [0, time_limit) by ``numpy.random.default_rng([seed, i, 1])``, so its first
             episode is cut short by that many steps (its initial state is unchanged).
+        actuator_gains: (low, high): each episode's gain on each actuator's control is drawn
+            uniformly from it; (1, 1) leaves the controls as the modules set them.
+        actuator_lock_probability: the chance that an actuator's control is zero for an episode.
     """
 
     def __init__(self, task: Task, batch_size: int = 16, substeps: int = 4, nthread: int = 2, seed: int = 0,
-                 stagger: bool = False):
+                 stagger: bool = False, actuator_gains: tuple[float, float] = (1.0, 1.0),
+                 actuator_lock_probability: float = 0.0):
+        low, high = actuator_gains
+        if not 0 <= low <= high:
+            raise ValueError(f"actuator_gains must be (low, high) with 0 <= low <= high, got {tuple(actuator_gains)}")
+        if not 0 <= actuator_lock_probability <= 1:
+            raise ValueError(f"actuator_lock_probability must be in [0, 1], got {actuator_lock_probability}")
         super().__init__(batch_size=torch.Size([batch_size]), device="cpu")
         self.task = task
         arena, robots = task.build_arena()
@@ -66,6 +82,8 @@ class UNNEnv(EnvBase):
         self.stagger = stagger
         self._step_count = np.zeros(batch_size, dtype=np.int64)
         self._ctrl = np.zeros((batch_size, self.model.nu))
+        self.actuator_gains, self.actuator_lock_probability = (float(low), float(high)), float(actuator_lock_probability)
+        self.actuator_gain = np.ones((batch_size, self.model.nu))  # this episode's gain of each simulation's actuators
         self._make_specs()
         self._set_seed(seed)
 
@@ -136,6 +154,21 @@ class UNNEnv(EnvBase):
             self.physics.reset(ids)
             self.task.initialize_episodes(self.physics, ids, [self._rngs[i] for i in ids])
             self._step_count[ids] = 0
+            if self.randomizes_actuators:
+                self._draw_actuator_gains(ids)
+
+    @property
+    def randomizes_actuators(self) -> bool:
+        """Whether episodes draw actuator gains (see the module docstring)."""
+        return self.actuator_gains != (1.0, 1.0) or self.actuator_lock_probability > 0
+
+    def _draw_actuator_gains(self, ids: np.ndarray) -> None:
+        nu = self.model.nu
+        for i in ids:
+            rng = self._rngs[i]
+            gain = rng.uniform(*self.actuator_gains, nu)
+            gain[rng.random(nu) < self.actuator_lock_probability] = 0.0
+            self.actuator_gain[i] = gain
 
     def _checked_action(self, tensordict: TensorDictBase, limb: Limb) -> np.ndarray:
         key = keys.action(limb.name)
@@ -165,6 +198,8 @@ class UNNEnv(EnvBase):
             action = self._checked_action(tensordict, limb)
             clipped += (np.abs(action) > 1.0).sum(axis=1)
             self._ctrl[:, limb.actuator_indices] = limb.ctrl(np.clip(action, -1.0, 1.0), qpos[:, limb.qpos_indices])
+        if self.randomizes_actuators:
+            self._ctrl *= self.actuator_gain
         sensordata = self.physics.step(self._ctrl)
         self._step_count += 1
         self.task.after_step(self.physics, sensordata)

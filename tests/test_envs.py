@@ -36,11 +36,15 @@ def test_wrong_robot_for_task_is_refused():
         Tennis({"left": load_robot_config("kuka")})
 
 
-@pytest.mark.parametrize("task, stagger", [(Reacher, False), (Tennis, False), (Reacher, True)])
-def test_one_env_of_a_batch_matches_a_batch_of_one(task, stagger):
+RANDOMISED = dict(actuator_gains=(0.5, 1.5), actuator_lock_probability=0.2)
+
+
+@pytest.mark.parametrize("task, options", [(Reacher, {}), (Tennis, {}), (Reacher, dict(stagger=True)),
+                                           (Tennis, RANDOMISED)], ids=["reacher", "tennis", "stagger", "randomised"])
+def test_one_env_of_a_batch_matches_a_batch_of_one(task, options):
     """Same seed and actions: simulation 0 of 16 follows exactly the trajectory of a batch of 1."""
-    big = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=16, seed=7, stagger=stagger)
-    small = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=1, seed=7, nthread=0, stagger=stagger)
+    big = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=16, seed=7, **options)
+    small = UNNEnv(task({"arm": load_robot_config("kuka")}), batch_size=1, seed=7, nthread=0, **options)
     generator = torch.Generator().manual_seed(0)
     td_big, td_small = big.reset(), small.reset()
     episodes = 0
@@ -131,12 +135,83 @@ def test_diverged_simulation_is_reset_and_counted_others_keep_going():
     env.close()
 
 
+def _settings(*overrides):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["env.batch_size=2", *overrides])
+    cfg.run_dir = "unused"
+    return check_config(cfg)
+
+
 @pytest.mark.parametrize("override, staggered", [([], True), (["env.stagger_episodes=false"], False)])
 def test_only_training_envs_are_staggered(override, staggered):
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["env.batch_size=2", *override])
-    cfg.run_dir = "unused"
-    settings = check_config(cfg)
+    settings = _settings(*override)
     training, test = make_env(settings, 2, 0, training=True), make_env(settings, 2, 0)
     assert (training.stagger, test.stagger) == (staggered, False)
     training.close(), test.close()
+
+
+def test_only_training_envs_randomise_their_actuators():
+    settings = _settings("env.actuator_gains=[0.5,1.5]", "env.actuator_lock_probability=0.1")
+    training, test = make_env(settings, 2, 0, training=True), make_env(settings, 2, 0)
+    assert (training.actuator_gains, training.actuator_lock_probability) == ((0.5, 1.5), 0.1)
+    assert training.randomizes_actuators and not test.randomizes_actuators
+    training.close(), test.close()
+
+
+@pytest.mark.parametrize("override, message", [
+    ("env.actuator_gains=[1.5,0.5]", "env.actuator_gains: must be \\[low, high\\]"),
+    ("env.actuator_gains=[1.0]", "env.actuator_gains: must be \\[low, high\\]"),
+    ("env.actuator_lock_probability=1.5", "env.actuator_lock_probability: must be in \\[0, 1\\]"),
+])
+def test_bad_actuator_randomisation_config_is_named(override, message):
+    with pytest.raises(ValueError, match=message):
+        _settings(override)
+
+
+
+def _record_episodes(env, steps, seed=0):
+    """Steps ``env`` under seeded random actions: the controls sent and the gains of every step."""
+    generator = torch.Generator().manual_seed(seed)
+    td, ctrl, gains = env.reset(), [], []
+    for _ in range(steps):
+        td["arm", "action"] = torch.rand(env.action_spec["arm", "action"].shape, generator=generator) * 2 - 1
+        gains.append(env.actuator_gain.copy())
+        _, td = env.step_and_maybe_reset(td)
+        ctrl.append(env._ctrl.copy())
+    return np.stack(ctrl), np.stack(gains)
+
+
+def test_actuator_randomisation_scales_or_holds_each_actuator_for_an_episode():
+    robot = {"arm": load_robot_config("generic3")}
+    plain = UNNEnv(Reacher(robot, time_limit=10), batch_size=8, seed=5)
+    randomised = UNNEnv(Reacher(robot, time_limit=10), batch_size=8, seed=5, actuator_gains=(0.5, 1.5),
+                        actuator_lock_probability=0.2)
+    assert not plain.randomizes_actuators and randomised.randomizes_actuators
+    plain_ctrl, plain_gains = _record_episodes(plain, 30)
+    ctrl, gains = _record_episodes(randomised, 30)
+    assert (plain_gains == 1).all()
+    held = gains == 0
+    assert held.any() and not held.all()
+    assert ((gains[~held] >= 0.5) & (gains[~held] <= 1.5)).all()
+    # One draw per episode (every simulation starts one each 10 steps), a new one the next.
+    episodes = gains.reshape(3, 10, *gains.shape[1:])
+    assert (episodes == episodes[:, :1]).all()
+    assert not np.array_equal(episodes[0, 0], episodes[1, 0])
+    # Same start, same actions: the first controls differ from the plain env's by the gains alone.
+    np.testing.assert_array_equal(ctrl[0], plain_ctrl[0] * gains[0])
+    plain.close(), randomised.close()
+
+
+def test_locked_actuators_get_no_control():
+    env = UNNEnv(Reacher({"arm": load_robot_config("kuka")}), batch_size=4, actuator_lock_probability=1.0)
+    ctrl, _ = _record_episodes(env, 5)
+    assert (ctrl == 0).all()
+    env.close()
+
+
+def test_actuator_randomisation_rejects_bad_ranges():
+    task = Reacher({"arm": load_robot_config("kuka")})
+    with pytest.raises(ValueError, match="actuator_gains must be"):
+        UNNEnv(task, batch_size=2, actuator_gains=(1.5, 0.5))
+    with pytest.raises(ValueError, match="actuator_lock_probability must be in"):
+        UNNEnv(task, batch_size=2, actuator_lock_probability=2.0)

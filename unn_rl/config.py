@@ -223,9 +223,16 @@ class EnvConfig:
     nthread: int = 2
     seed: int = 0
     stagger_episodes: bool = True  # the training env's first episodes end at random steps (UNNEnv's stagger)
+    actuator_gains: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # training env (UNNEnv)
+    actuator_lock_probability: float = 0.0  # training env: chance an actuator is held for an episode (UNNEnv)
 
     def __post_init__(self):
         check_at_least_one(self, ("batch_size", "substeps", "nthread"))
+        gains = list(self.actuator_gains)
+        check_field(len(gains) == 2 and 0 <= gains[0] <= gains[1], "actuator_gains",
+                    f"must be [low, high] with 0 <= low <= high, got {gains}")
+        check_field(0 <= self.actuator_lock_probability <= 1, "actuator_lock_probability",
+                    f"must be in [0, 1], got {self.actuator_lock_probability}")
 
 
 @dataclasses.dataclass

@@ -122,7 +122,8 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
         seed: the env's base seed.
         time_limit: episode length in policy steps; the task's own (``task.time_limit``) when None.
         training: a training env, whose first episodes are staggered when ``env.stagger_episodes``
-            is set; test envs always run whole episodes.
+            is set and whose actuators are randomised as ``env.actuator_gains`` and
+            ``env.actuator_lock_probability`` say; test envs run whole episodes on the robots as built.
 
     Returns:
         The env.
@@ -131,5 +132,7 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
     task = make_task(settings)
     if time_limit is not None:
         task.time_limit = int(time_limit)
+    randomization = dict(actuator_gains=tuple(env.actuator_gains),
+                         actuator_lock_probability=env.actuator_lock_probability) if training else {}
     return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed,
-                  stagger=training and env.stagger_episodes)
+                  stagger=training and env.stagger_episodes, **randomization)
