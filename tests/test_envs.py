@@ -168,7 +168,6 @@ def test_bad_actuator_randomisation_config_is_named(override, message):
         _settings(override)
 
 
-
 def _record_episodes(env, steps, seed=0):
     """Steps ``env`` under seeded random actions: the controls sent and the gains of every step."""
     generator = torch.Generator().manual_seed(seed)
@@ -184,15 +183,15 @@ def _record_episodes(env, steps, seed=0):
 def test_actuator_randomisation_scales_or_holds_each_actuator_for_an_episode():
     robot = {"arm": load_robot_config("generic3")}
     plain = UNNEnv(Reacher(robot, time_limit=10), batch_size=8, seed=5)
-    randomised = UNNEnv(Reacher(robot, time_limit=10), batch_size=8, seed=5, actuator_gains=(0.5, 1.5),
-                        actuator_lock_probability=0.2)
+    randomised = UNNEnv(Reacher(robot, time_limit=10), batch_size=8, seed=5, **RANDOMISED)
     assert not plain.randomizes_actuators and randomised.randomizes_actuators
     plain_ctrl, plain_gains = _record_episodes(plain, 30)
     ctrl, gains = _record_episodes(randomised, 30)
     assert (plain_gains == 1).all()
     held = gains == 0
     assert held.any() and not held.all()
-    assert ((gains[~held] >= 0.5) & (gains[~held] <= 1.5)).all()
+    low, high = RANDOMISED["actuator_gains"]
+    assert ((gains[~held] >= low) & (gains[~held] <= high)).all()
     # One draw per episode (every simulation starts one each 10 steps), a new one the next.
     episodes = gains.reshape(3, 10, *gains.shape[1:])
     assert (episodes == episodes[:, :1]).all()
