@@ -38,18 +38,34 @@ class Limb:
     action_scale: np.ndarray
 
     @classmethod
-    def from_model(cls, name: str, robot: AttachedRobot, model: mujoco.MjModel) -> Limb:
-        """Locates an attached robot's joints and actuators in a compiled model."""
-        chain = KinematicChain(model, robot.name(EFFECTOR_SITE))
+    def from_model(cls, name: str, robot: AttachedRobot, model: mujoco.MjModel,
+                   home_qpos: np.ndarray | None = None) -> Limb:
+        """Locates an attached robot's joints and actuators in a compiled model.
+
+        Args:
+            name: the limb's name.
+            robot: the attached robot.
+            model: the compiled arena.
+            home_qpos: the robot's joint positions at which its effector's orientation encoding is
+                zero (:class:`~unn_rl.modules.kinematics.KinematicChain`); its ``qpos0`` when None.
+
+        Returns:
+            The limb.
+        """
+        site = robot.name(EFFECTOR_SITE)
+        chain = KinematicChain(model, site)
         own = [j for j in chain.joint_names if j.startswith(robot.prefix)]
+        root = None
         if len(own) != len(chain.joint_names):
             # The chain runs through another robot (an arm on a mobile base): keep the limb's own
             # joints, expressed in the frame of the body it is mounted on, so every robot on the
             # same mount (an arm on its pedestal, a virtual effector) reports in the same frame.
-            root = model.jnt_bodyid[model.joint(own[0]).id]
-            while model.body(root).name.startswith(robot.prefix):
-                root = model.body_parentid[root]
-            chain = KinematicChain(model, robot.name(EFFECTOR_SITE), root_body=model.body(root).name)
+            body = model.jnt_bodyid[model.joint(own[0]).id]
+            while model.body(body).name.startswith(robot.prefix):
+                body = model.body_parentid[body]
+            root = model.body(body).name
+        if root is not None or home_qpos is not None:
+            chain = KinematicChain(model, site, root_body=root, home_qpos=home_qpos)
         actuators = [a for a in range(model.nu) if model.actuator(a).name.startswith(robot.prefix)]
         if robot.config.kind == "virtual":
             scale = np.array([keys.COMMAND_LINEAR_SCALE] * 3 + [keys.COMMAND_ANGULAR_SCALE] * 3)

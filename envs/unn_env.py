@@ -75,7 +75,8 @@ class UNNEnv(EnvBase):
         self.task = task
         arena, robots = task.build_arena()
         self.model = arena.compile()
-        self.limbs = [Limb.from_model(name, robot, self.model) for name, robot in robots.items()]
+        self.limbs = [Limb.from_model(name, robot, self.model, home_qpos=task.effector_home(name))
+                      for name, robot in robots.items()]
         self.physics = BatchedPhysics(self.model, batch_size, substeps=substeps, nthread=nthread)
         task.bind(self.model, self.limbs, batch_size)
         self.control_rate = 1.0 / (substeps * self.model.opt.timestep)

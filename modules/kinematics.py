@@ -6,7 +6,9 @@ and free joints; several joints per body), so any MJCF serial chain works, not o
 
 Effector state (9-D): position (3), linear velocity (3) and orientation encoded as the rotation
 vector of ``R @ R_home.T`` (3): the world-frame rotation taking the effector from its home
-orientation (the one at the model's ``qpos0``) to the current one. It is continuous and smooth for
+orientation to the current one. Home is the orientation at the chain's home posture: the model's
+``qpos0``, unless the task names another (a leg's stance, where its sole is level, see
+:meth:`~unn_rl.envs.tasks.base.Task.effector_home`). The encoding is continuous and smooth for
 every orientation less than 180 degrees from home and has no wrap-around such as Euler angles
 have at +-180 degrees; any 3-D encoding of SO(3) must be discontinuous somewhere (SO(3) does not
 embed in R^3), and this one puts that place as far from home as rotations go.
@@ -43,6 +45,8 @@ class KinematicChain(torch.nn.Module):
         root_body: name of the body the pose is expressed in; the world when None. Joints of the
             root body and above are not part of the chain.
         dtype: floating dtype of the computation (the model's float64 numbers are cast once, here).
+        home_qpos: the chain's joint positions (``nq`` values) at which the orientation encoding is
+            zero; the model's ``qpos0`` when None.
     """
 
     def __init__(
@@ -51,6 +55,7 @@ class KinematicChain(torch.nn.Module):
         tip_site: str,
         root_body: str | None = None,
         dtype: torch.dtype = torch.float32,
+        home_qpos: np.ndarray | None = None,
     ):
         super().__init__()
         site_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, tip_site)
@@ -127,7 +132,11 @@ class KinematicChain(torch.nn.Module):
         self.register_buffer("_slide_mask", torch.tensor(slides).reshape(1, -1), persistent=False)
         self.register_buffer("qpos_indices", torch.tensor(qpos_indices), persistent=False)
         self.register_buffer("dof_indices", torch.tensor(dof_indices), persistent=False)
-        home_q = torch.as_tensor(model.qpos0[qpos_indices], dtype=dtype)
+        home_q = model.qpos0[qpos_indices] if home_qpos is None else np.asarray(home_qpos, dtype=np.float64)
+        if home_q.shape != (len(qpos_indices),):
+            raise ValueError(f"home_qpos of the chain to {tip_site!r} needs {len(qpos_indices)} values, "
+                             f"got shape {home_q.shape}")
+        home_q = torch.as_tensor(home_q, dtype=dtype)
         with torch.no_grad():
             _, home_rot, _ = self._kinematics(home_q, jacobian=False)
         self.register_buffer("home_rot", home_rot, persistent=False)

@@ -10,9 +10,10 @@ from unn_rl import keys
 from unn_rl.config import ConfigError, PPOConfig, load_section
 from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
-from unn_rl.envs.tasks.biped_walk import PELVIS, BipedWalk
+from unn_rl.envs.tasks.biped_walk import ORIENTATION_HOMES, PELVIS, BipedWalk
 from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.modes import UNNMode, make_mode_policy
+from unn_rl.pipeline import make_limb_modules
 
 LEGS = [name for name in available_robots() if load_robot_config(name).kind == "leg"]
 PAIRINGS = [(left, right) for left in LEGS for right in LEGS]  # Table 2 uses Leg 1/1 and Leg 1/2
@@ -112,6 +113,22 @@ def test_stance_puts_the_lower_foot_on_the_floor():
     env.close()
 
 
+@pytest.mark.parametrize("home", ORIENTATION_HOMES)
+def test_level_soles_report_the_same_orientation_from_the_stance(home):
+    """Both leg types stand on level soles; only from the stance does their encoding say so alike."""
+    posture = {"leg_type1": [0.6, 0.0, -1.2], "leg_type2": [0.5, 0.0, -1.2, 0.9]}  # the task config's
+    env = _env("leg_type1", "leg_type2", batch_size=2, reset_noise=0.0, posture=posture, orientation_home=home)
+    td = env.reset()
+    pitch = {limb.name: make_limb_modules(limb).input(td.clone())[keys.effector_state(limb.name)][..., 6:]
+             for limb in env.limbs}
+    if home == "stance":
+        assert pitch["left"].abs().max() < 1e-6 and pitch["right"].abs().max() < 1e-6
+    else:  # the foot bodies' pitch in the stance, about y
+        assert pitch["left"][:, 1] == pytest.approx(-0.65, abs=0.01)
+        assert pitch["right"][:, 1] == pytest.approx(-0.07, abs=0.01)
+    env.close()
+
+
 def test_bad_robots_and_postures_are_refused():
     with pytest.raises(TaskInterfaceError, match="'kuka' is a arm, but limb 'left' takes leg"):
         BipedWalk({"left": load_robot_config("kuka"), "right": load_robot_config("leg_type1")})
@@ -122,6 +139,9 @@ def test_bad_robots_and_postures_are_refused():
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, fall_tilt=-1)
     with pytest.raises(ValueError, match="length_unit must be a positive length"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, length_unit=0)
+    with pytest.raises(ValueError, match=r"orientation_home must be one of \('stance', 'straight'\), got 'level'"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
+                  orientation_home="level")
 
 
 def test_unn_drives_both_legs_with_the_shipped_modules():

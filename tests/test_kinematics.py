@@ -99,6 +99,17 @@ def test_orientation_encoding_is_zero_at_home_and_continuous(placed_robot):
     assert steps[~far].max() < 0.2
 
 
+def test_a_home_posture_moves_where_the_orientation_encoding_is_zero(placed_robot):
+    model, chain = placed_robot
+    posture = random_state(model, np.random.default_rng(3))[chain.qpos_indices.numpy()]
+    moved = KinematicChain(model, chain.tip_site, dtype=torch.float64, home_qpos=posture)
+    _, rot = chain(torch.tensor(posture))
+    assert moved.orientation_encoding(rot).abs().max() < 1e-9
+    assert torch.allclose(moved.home_rot, rot, atol=1e-12)
+    with pytest.raises(ValueError, match=f"home_qpos of the chain to {chain.tip_site!r} needs {chain.nq} values"):
+        KinematicChain(model, chain.tip_site, home_qpos=posture[:-1])
+
+
 def test_rotation_helpers_round_trip():
     quats = torch.nn.functional.normalize(torch.randn(500, 4, dtype=torch.float64), dim=-1)
     quats = quats * torch.sign(quats[:, :1])

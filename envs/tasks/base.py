@@ -81,6 +81,21 @@ class Task(abc.ABC):
     def build_arena(self) -> tuple[mujoco.MjSpec, dict[str, AttachedRobot]]:
         """The arena with the task's objects and every limb's robot attached."""
 
+    def effector_home(self, limb: str) -> np.ndarray | None:
+        """The joint positions of ``limb`` at which its effector's orientation encoding is zero.
+
+        None (the default) keeps the robot's built posture, ``qpos0``. A task whose effectors meet
+        it in another posture names that one, so that robots of different bodies report the same
+        physical orientation alike (a leg's stance, where its sole lies level).
+
+        Args:
+            limb: the limb's name.
+
+        Returns:
+            One position per joint coordinate of the limb's robot, or None.
+        """
+        return None
+
     def bind(self, model: mujoco.MjModel, limbs: list[Limb], batch_size: int) -> None:
         """Called once the arena is compiled: look up names, allocate per-batch buffers."""
         self.model, self.limbs, self.batch_size = model, limbs, batch_size

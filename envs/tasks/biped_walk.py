@@ -13,6 +13,12 @@ height puts the lower foot on the floor. The episode terminates when the pelvis 
 ``fall_fraction`` of its start height, tilts more than ``fall_tilt`` from level (if set) or leaves
 the platform (|y| > ``platform_halfwidth``).
 
+Effector orientation: each foot's is reported from its stance (``orientation_home="stance"``), the
+posture in which its sole lies level, not from the straight leg. A sole sits on its foot at an
+angle that depends on the leg (Leg Type 1's foot body is pitched about 0.65 rad in its stance, Leg
+Type 2's, whose ankle folds back, about 0.07 rad), so from the straight leg two legs standing on
+level soles would report different orientations to the task module; from the stance both report zero.
+
 Task observation (11-D, world frame, paper 3.6): pelvis position relative to the centre of mass
 (3), pelvis linear velocity (3), pelvis angular velocity (3), pelvis height above the floor (1),
 pelvis lateral offset from the platform's axis (1).
@@ -41,6 +47,7 @@ from unn_rl.modules.kinematics import KinematicChain
 from unn_rl.modules.rotations import axis_angle_to_matrix, matrix_to_quat, quat_to_matrix
 
 LIMBS = ("left", "right")
+ORIENTATION_HOMES = ("stance", "straight")
 PELVIS = "pelvis"
 _ORIGIN_SITE = "com_origin"  # a site at the origin of every massive leg body, for the centre of mass
 # The planar pelvis's joints, in order: slides along world x and z, then the pitch hinge.
@@ -98,6 +105,9 @@ class BipedWalk(Task):
         length_unit: the length (m) the reward measures positions and speeds in.
         planar: hold the pelvis in the sagittal plane: it slides along x and z and pitches about
             y (no roll, yaw or sideways motion), which takes lateral balance out of the task.
+        orientation_home: ``"stance"``: each foot's orientation is encoded from its stance, where
+            its sole is level; ``"straight"``: from the straight leg (the robot as built, as
+            before this option).
     """
 
     name = "biped_walk"
@@ -125,6 +135,7 @@ class BipedWalk(Task):
         sole_size: Sequence[float] = (0.07, 0.035, 0.008),
         length_unit: float = 1.0,
         planar: bool = False,
+        orientation_home: str = "stance",
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -143,7 +154,10 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk length_unit must be a positive length in metres, got {length_unit}")
         if fall_tilt is not None and not 0 < fall_tilt < np.pi:
             raise ValueError(f"biped_walk fall_tilt must be an angle in (0, pi) radians or null, got {fall_tilt}")
+        if orientation_home not in ORIENTATION_HOMES:
+            raise ValueError(f"biped_walk orientation_home must be one of {ORIENTATION_HOMES}, got {orientation_home!r}")
         self.length_unit, self.fall_tilt, self.planar = length_unit, fall_tilt, planar
+        self.orientation_home = orientation_home
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
@@ -151,6 +165,9 @@ class BipedWalk(Task):
         self.stances = {limb: _Stance(config, self.postures[limb], stance_depth) for limb, config in self.robots.items()}
         # The hips sit at the pelvis's underside; the lower foot starts 5 mm above the floor.
         self.start_height = max(s.height for s in self.stances.values()) + self.pelvis_size[2] + 0.005
+
+    def effector_home(self, limb: str) -> np.ndarray | None:
+        return self.stances[limb].qpos if self.orientation_home == "stance" else None
 
     def build_arena(self):
         arena = make_arena_spec(name="biped_walk", robots_touch_floor=True)
