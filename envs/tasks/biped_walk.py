@@ -15,9 +15,10 @@ the platform (|y| > ``platform_halfwidth``).
 
 Effector orientation: each foot's is reported from its stance (``orientation_home="stance"``), the
 posture in which its sole lies level, not from the straight leg. A sole sits on its foot at an
-angle that depends on the leg (Leg Type 1's foot body is pitched about 0.65 rad in its stance, Leg
-Type 2's, whose ankle folds back, about 0.07 rad), so from the straight leg two legs standing on
-level soles would report different orientations to the task module; from the stance both report zero.
+angle that depends on the leg (in the stances of ``conf/task/biped_walk.yaml``, Leg Type 1's foot
+body is pitched about 0.65 rad, Leg Type 2's, whose ankle folds back, about 0.07 rad), so from the
+straight leg two legs standing on level soles would report different orientations to the task
+module; from the stance both report zero.
 
 Task observation (11-D, world frame, paper 3.6): pelvis position relative to the centre of mass
 (3), pelvis linear velocity (3), pelvis angular velocity (3), pelvis height above the floor (1),
