@@ -1,12 +1,16 @@
 """Biped Walk: specs and random episodes for each leg pairing, the task observation against
 MuJoCo's own centre of mass, the distance metric, and the UNN on the shipped leg modules."""
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
 import torch
+from omegaconf import OmegaConf
 from torchrl.envs.utils import check_env_specs
 
 from unn_rl import keys
+from unn_rl.conf import CONF_DIR
 from unn_rl.config import ConfigError, PPOConfig, load_section
 from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
@@ -116,7 +120,7 @@ def test_stance_puts_the_lower_foot_on_the_floor():
 @pytest.mark.parametrize("home", ORIENTATION_HOMES)
 def test_level_soles_report_the_same_orientation_from_the_stance(home):
     """Both leg types stand on level soles; only from the stance does their encoding say so alike."""
-    posture = {"leg_type1": [0.6, 0.0, -1.2], "leg_type2": [0.5, 0.0, -1.2, 0.9]}  # the task config's
+    posture = OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "task" / "biped_walk.yaml").posture)
     env = _env("leg_type1", "leg_type2", batch_size=2, reset_noise=0.0, posture=posture, orientation_home=home)
     td = env.reset()
     pitch = {limb.name: make_limb_modules(limb).input(td.clone())[keys.effector_state(limb.name)][..., 6:]
