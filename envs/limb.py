@@ -121,9 +121,9 @@ class Limb:
 class EffectorPose:
     """A limb's effector pose in float64 for a task's observation, reward and metrics.
 
-    They all read the pose of the same state, so it is computed once per physics state (the
-    physics' ``version``). The chain is a float64 copy: the env's own float32 chain serves the
-    input module.
+    They all read the pose of the same state, so it is computed once per physics state
+    (:meth:`~unn_rl.envs.physics.BatchedPhysics.per_state`). The chain is a float64 copy: the
+    env's own float32 chain serves the input module.
 
     Args:
         limb: the limb.
@@ -132,11 +132,7 @@ class EffectorPose:
     def __init__(self, limb: Limb):
         self.limb = limb
         self.chain = copy.deepcopy(limb.chain).double()
-        self._version, self._pose = None, None
 
     def __call__(self, physics) -> tuple[torch.Tensor, torch.Tensor]:
         """Effector position (batch, 3) and rotation (batch, 3, 3) of every simulation of ``physics``."""
-        if self._version != physics.version:
-            self._pose = self.chain(torch.from_numpy(physics.qpos[:, self.limb.qpos_indices]))
-            self._version = physics.version
-        return self._pose
+        return physics.per_state(self, lambda: self.chain(torch.from_numpy(physics.qpos[:, self.limb.qpos_indices])))

@@ -71,6 +71,8 @@ class BatchedPhysics:
         self._models = [model] * batch_size
         self._scratch = mujoco.MjData(model)
         self.version = 0  # bumped whenever the state changes, so derived quantities can be cached
+        self._per_state: dict = {}
+        self._per_state_version = self.version
 
     @property
     def qpos(self) -> np.ndarray:
@@ -81,6 +83,28 @@ class BatchedPhysics:
     def qvel(self) -> np.ndarray:
         """Joint velocities of every simulation, (batch, nv); a writable view."""
         return self.state[:, self._qvel_slice]
+
+    def per_state(self, key, compute):
+        """A quantity derived from the state, computed once per state: ``compute()`` on the first call
+        after each step or reset, the stored value on later calls with the same key.
+
+        A step's observation, reward, metrics and termination test all read the same state, and
+        several need the same derived quantities (an effector's pose, a body's rotation).
+
+        Args:
+            key: a hashable naming the quantity (an object of the caller's, or a tuple with one).
+            compute: a function of no arguments that computes it; its result must not be changed
+                in place by the callers.
+
+        Returns:
+            The quantity.
+        """
+        if self._per_state_version != self.version:
+            self._per_state.clear()
+            self._per_state_version = self.version
+        if key not in self._per_state:
+            self._per_state[key] = compute()
+        return self._per_state[key]
 
     def qpos_torch(self) -> torch.Tensor:
         """``qpos`` as a torch tensor sharing memory with the state."""

@@ -134,6 +134,26 @@ def test_diverged_simulation_is_reset_and_counted_others_keep_going():
     assert torch.isfinite(out["next", "arm", "joint_pos"]).all() and np.isfinite(env.physics.state).all()
     env.close()
 
+def test_a_derived_quantity_is_computed_once_per_physics_state():
+    env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=2)
+    physics, calls = env.physics, []
+
+    def qpos_copy():
+        calls.append(physics.version)
+        return physics.qpos.copy()
+
+    first = physics.per_state("qpos", qpos_copy)
+    assert physics.per_state("qpos", qpos_copy) is first and len(calls) == 1
+    physics.per_state("another key", qpos_copy)
+    assert len(calls) == 2
+    physics.step(np.ones((2, env.model.nu)))
+    stepped = physics.per_state("qpos", qpos_copy)
+    assert len(calls) == 3 and not np.array_equal(stepped, first) and np.array_equal(stepped, physics.qpos)
+    physics.reset(np.array([0]))
+    assert np.array_equal(physics.per_state("qpos", qpos_copy), physics.qpos) and len(calls) == 4
+    env.close()
+
+
 
 def _settings(*overrides):
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):

@@ -221,7 +221,6 @@ class BipedWalk(Task):
         self._pelvis_moment = float(model.body_mass[pelvis_id]) * torch.from_numpy(model.body_ipos[pelvis_id].copy())
         self._total_mass = float(model.body_mass[pelvis_id]) + sum(m for _, _, m in self._com_chains)
         self._last_x = np.zeros(batch_size)
-        self._pelvis_version, self._pelvis_state = None, None
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
@@ -237,11 +236,9 @@ class BipedWalk(Task):
         """Pelvis position, rotation matrix, linear and angular velocity (world frame) of every simulation.
 
         The observation, the reward and the tilt test all read the same state, so it is computed
-        once per physics state (the physics' ``version``).
+        once per physics state.
         """
-        if self._pelvis_version != physics.version:
-            self._pelvis_state, self._pelvis_version = self._pelvis_state_of(physics), physics.version
-        return self._pelvis_state
+        return physics.per_state((self, "pelvis"), lambda: self._pelvis_state_of(physics))
 
     def _pelvis_state_of(self, physics: BatchedPhysics) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         qpos, qvel = physics.qpos[:, self._qpos], physics.qvel[:, self._qvel]

@@ -164,22 +164,28 @@ class PlankTask(Task):
     def plank_velocity(self, physics: BatchedPhysics) -> tuple[torch.Tensor, torch.Tensor]:
         """The plank's linear and angular velocity (batch, 3 each), world frame."""
         qvel = torch.from_numpy(physics.qvel[:, self._plank_qvel])
-        _, quat = self.plank_pose(physics)
         # A free joint's angular velocity is in the body's own frame.
-        return qvel[:, :3], (quat_to_matrix(quat) @ qvel[:, 3:, None])[..., 0]
+        return qvel[:, :3], (self.plank_rotation(physics) @ qvel[:, 3:, None])[..., 0]
+
+    def plank_rotation(self, physics: BatchedPhysics) -> torch.Tensor:
+        """The plank's rotation matrix (batch, 3, 3), world frame; computed once per physics state."""
+        return physics.per_state((self, "plank_rotation"), lambda: quat_to_matrix(self.plank_pose(physics)[1]))
 
     def plank_point(self, physics: BatchedPhysics, local: torch.Tensor) -> torch.Tensor:
         """World position (batch, 3) of a point given in the plank's frame (3,)."""
-        pos, quat = self.plank_pose(physics)
-        return pos + (quat_to_matrix(quat) @ local.to(pos.dtype)[:, None])[..., 0]
+        pos, _ = self.plank_pose(physics)
+        return pos + (self.plank_rotation(physics) @ local.to(pos.dtype)[:, None])[..., 0]
 
     def effectors(self, physics: BatchedPhysics) -> list[tuple[torch.Tensor, torch.Tensor]]:
-        """Each limb's effector position (batch, 3) and rotation from its home (batch, 3, 3), in limb order."""
-        effectors = []
-        for pose in self._poses:
-            pos, rot = pose(physics)
-            effectors.append((pos, rot @ pose.chain.home_rot.transpose(-1, -2)))
-        return effectors
+        """Each limb's effector position (batch, 3) and rotation from its home (batch, 3, 3), in limb
+        order; computed once per physics state."""
+        def compute():
+            effectors = []
+            for pose in self._poses:
+                pos, rot = pose(physics)
+                effectors.append((pos, rot @ pose.chain.home_rot.transpose(-1, -2)))
+            return effectors
+        return physics.per_state((self, "effectors"), compute)
 
     def in_effector_frame(self, physics: BatchedPhysics, limb: int, point: torch.Tensor) -> torch.Tensor:
         """A world point (batch, 3) seen from limb ``limb``'s effector, in its frame (see the module docstring)."""
