@@ -134,6 +134,7 @@ def test_diverged_simulation_is_reset_and_counted_others_keep_going():
     assert torch.isfinite(out["next", "arm", "joint_pos"]).all() and np.isfinite(env.physics.state).all()
     env.close()
 
+
 def test_a_derived_quantity_is_computed_once_per_physics_state():
     env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=2)
     physics, calls = env.physics, []
@@ -152,7 +153,6 @@ def test_a_derived_quantity_is_computed_once_per_physics_state():
     physics.reset(np.array([0]))
     assert np.array_equal(physics.per_state("qpos", qpos_copy), physics.qpos) and len(calls) == 4
     env.close()
-
 
 
 def _settings(*overrides):
