@@ -16,19 +16,15 @@ Usage: ``python -m unn_rl.basket_ball_bounds [--episodes 100]``.
 from __future__ import annotations
 
 import argparse
-import tempfile
 from collections.abc import Callable
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
-from omegaconf import open_dict
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule
 
-from unn_rl.conf import CONF_DIR
 from unn_rl.evaluation import evaluate
-from unn_rl.experiment import check_config, make_env
+from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modules.basket_catcher import make_basket_catcher
 from unn_rl.output_module_report import shipped
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline
@@ -54,11 +50,7 @@ def bounds(hands: str, episodes: int | None = None) -> dict[str, dict[str, float
         hands: the robot on both mounts.
         episodes: test episodes; ``eval.episodes`` of the experiment when None.
     """
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=["experiment=basket_ball_table5", "mode=ppo", f"robot={hands}"])
-    with open_dict(cfg), tempfile.TemporaryDirectory() as run_dir:
-        cfg.run_dir = run_dir
-        settings = check_config(cfg)
+    settings = settings_from_overrides(["experiment=basket_ball_table5", "mode=ppo", f"robot={hands}"])
     episodes = episodes or settings.eval.episodes
     figures = {}
     for name, make_policy in (("doing nothing", _still), ("hand-written catcher", _catcher)):

@@ -18,18 +18,13 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import tempfile
 
 import torch
-from hydra import compose, initialize_config_dir
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import open_dict
 from torchrl.envs import ExplorationType, set_exploration_type
 
 from unn_rl import keys
-from unn_rl.conf import CONF_DIR
 from unn_rl.envs.unn_env import INFO
-from unn_rl.experiment import check_config, make_env
+from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.recovery import TRACKING, make_residual_reward
 
@@ -47,13 +42,7 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
     Returns:
         The table, one row per window.
     """
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=overrides, return_hydra_config=True)
-    HydraConfig.instance().set_config(cfg)  # resolves ${hydra:...} in the row configs
-    with open_dict(cfg), tempfile.TemporaryDirectory() as run_dir:
-        cfg.pop("hydra")
-        cfg.run_dir = run_dir
-        settings = check_config(cfg)
+    settings = settings_from_overrides(overrides)
     env = make_env(settings, batch, seed, time_limit=steps)
     policy = make_mode_policy(settings.mode, env, settings.ppo.frames_per_batch, keep_intermediate=True)
     defaults = CommandTracking()

@@ -12,10 +12,15 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import tempfile
+from collections.abc import Sequence
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
+from hydra import compose, initialize_config_dir
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf, open_dict
 
+from unn_rl.conf import CONF_DIR
 from unn_rl.config import ConfigError, EnvConfig, EvalConfig, LoggerConfig, PPOConfig, RunConfig, load_section
 from unn_rl.envs.robot_config import RobotConfig, RobotConfigError, load_robot_config, parse_robot_config
 from unn_rl.envs.tasks import TASKS
@@ -100,6 +105,27 @@ def check_config(cfg: DictConfig) -> Settings:
         raise ConfigError(f"invalid config task.name: mode primitive trains on the reacher task, not {task_name!r}")
     make_task(settings)  # the task checks its own arguments and the robots' fit
     return settings
+
+
+def settings_from_overrides(overrides: Sequence[str]) -> Settings:
+    """The checked settings ``train.py`` runs with under these overrides, for tools that build its parts.
+
+    ``${hydra:...}`` interpolations (the transfer rows name their sweep folder) resolve as in a
+    run; no run folder is made.
+
+    Args:
+        overrides: ``train.py`` command-line overrides.
+
+    Returns:
+        The settings.
+    """
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=list(overrides), return_hydra_config=True)
+    HydraConfig.instance().set_config(cfg)
+    with open_dict(cfg), tempfile.TemporaryDirectory() as run_dir:
+        cfg.pop("hydra")
+        cfg.run_dir = run_dir
+        return check_config(cfg)
 
 
 def make_task(settings: Settings) -> Task:
