@@ -7,7 +7,12 @@ on: legs reach below the hip); the median final position error (m and % of reach
 error (degrees) of each are printed as a Markdown table and written into the shipped module's
 store metadata (``evaluation``).
 
-Usage: ``python -m unn_rl.output_module_report [--episodes 100] [--no-update]``.
+With ``--candidate ROBOT=PATH`` a stored output module that is not shipped (a new training of
+``ROBOT``'s, say) is measured on the same episodes and printed beside them; its figures are not
+written anywhere. ``--robots`` limits the table to some robots.
+
+Usage: ``python -m unn_rl.output_module_report [--episodes 100] [--no-update] [--robots leg_type2]
+[--candidate leg_type2=RUN/modules/leg_type2_output.unnmod]``.
 """
 from __future__ import annotations
 
@@ -53,10 +58,14 @@ def _shipped_path(robot: str) -> str:
     return os.path.join(PRETRAINED_DIR, f"{robot}_output.unnmod")
 
 
+def stored(robot: str, path: str):
+    """A factory of the learned output module of ``robot`` stored at ``path``."""
+    return lambda env, limb: load_module(path, robot_output_contract(limb, robot, env.control_rate))
+
+
 def shipped(robot: str):
     """A factory of the shipped learned output module of ``robot``."""
-    path = _shipped_path(robot)
-    return lambda env, limb: load_module(path, robot_output_contract(limb, robot, env.control_rate))
+    return stored(robot, _shipped_path(robot))
 
 
 def analytic(env, limb):
@@ -69,15 +78,32 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--no-update", action="store_true", help="do not write the figures into the store")
+    parser.add_argument("--robots", nargs="+", help="only these robots (default: every one with a shipped module)")
+    parser.add_argument("--candidate", action="append", default=[], metavar="ROBOT=PATH",
+                        help="also measure the stored output module at PATH on ROBOT (repeatable)")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     robots = [r for r in available_robots() if load_robot_config(r).kind in ("arm", "leg")
               and os.path.isfile(_shipped_path(r))]
+    candidates = {}
+    for entry in args.candidate:
+        robot, sep, path = entry.partition("=")
+        if not sep or robot not in robots or not os.path.isfile(path):
+            parser.error(f"--candidate {entry!r}: expected ROBOT=PATH with ROBOT one of {robots} "
+                         f"and PATH a stored module file")
+        candidates.setdefault(robot, []).append(path)
+    unknown = sorted(set(args.robots or []) - set(robots))
+    if unknown:
+        parser.error(f"--robots: no shipped output module for {unknown}; robots with one: {robots}")
+    robots = [r for r in robots if r in (args.robots or robots)]
     print("| robot | module | median final position error | median final orientation error |")
     print("|---|---|---|---|")
     for robot in robots:
         learned, reference = track(robot, shipped(robot), args.episodes), track(robot, analytic, args.episodes)
-        for name, figures in (("shipped (learned)", learned), ("analytic (DLS)", reference)):
+        rows = [("shipped (learned)", learned), ("analytic (DLS)", reference)]
+        rows += [(f"candidate `{path}`", track(robot, stored(robot, path), args.episodes))
+                 for path in candidates.get(robot, [])]
+        for name, figures in rows:
             print(f"| {robot} | {name} | {100 * figures['median_final_position_error_m']:.1f} cm "
                   f"({figures['median_final_position_error_pct_reach']:.1f}% of reach) | "
                   f"{figures['median_final_orientation_error_deg']:.1f} deg |")
