@@ -55,9 +55,10 @@ class UNNEnv(EnvBase):
         substeps: physics steps per policy step (control period = substeps * timestep).
         nthread: threads stepping the physics.
         seed: base seed; simulation ``i`` draws from ``numpy.random.default_rng([seed, i])``.
-        stagger: on a full reset, start simulation ``i``'s step count at a number drawn uniformly
-            from [0, time_limit) by ``numpy.random.default_rng([seed, i, 1])``, so its first
-            episode is cut short by that many steps (its initial state is unchanged).
+        stagger: on a full reset, start simulation ``i``'s step count at a multiple of the task's
+            ``stagger_step`` drawn uniformly from [0, time_limit) by
+            ``numpy.random.default_rng([seed, i, 1])``, so its first episode is cut short by that
+            many steps (its initial state is unchanged).
         actuator_gains: (low, high): each episode's gain on each actuator's control is drawn
             uniformly from it; (1, 1) leaves the controls as the modules set them.
         actuator_lock_probability: the chance that an actuator's control is zero for an episode.
@@ -143,8 +144,9 @@ class UNNEnv(EnvBase):
         ids = np.flatnonzero(tensordict["_reset"].reshape(-1).numpy()) if partial else np.arange(self.batch_size[0])
         self._start_episodes(ids)
         if self.stagger and not partial:
-            self._step_count[:] = [np.random.default_rng([self._seed, i, 1]).integers(self.task.time_limit)
-                                   for i in ids]
+            step = self.task.stagger_step
+            slots = max(1, self.task.time_limit // step)
+            self._step_count[:] = [np.random.default_rng([self._seed, i, 1]).integers(slots) * step for i in ids]
         out = self._observe()
         zeros = torch.zeros((*self.batch_size, 1))
         out[INFO] = {name: zeros.clone() for name in self.observation_spec[INFO].keys()}

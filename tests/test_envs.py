@@ -76,8 +76,8 @@ def _episode_ends(env, steps):
 def test_stagger_spreads_the_first_episode_ends_and_keeps_later_ones_whole():
     """Reacher episodes end only at the time limit: unstaggered, every simulation ends in the same step."""
     robot = {"arm": load_robot_config("generic2")}
-    plain = UNNEnv(Reacher(robot, time_limit=20), batch_size=16, seed=3)
-    staggered = UNNEnv(Reacher(robot, time_limit=20), batch_size=16, seed=3, stagger=True)
+    plain = UNNEnv(Reacher(robot, time_limit=20, stagger_step=1), batch_size=16, seed=3)
+    staggered = UNNEnv(Reacher(robot, time_limit=20, stagger_step=1), batch_size=16, seed=3, stagger=True)
     plain_obs, plain_ends = _episode_ends(plain, 45)
     assert plain_ends == [[20, 40]] * 16
     staggered_obs, ends = _episode_ends(staggered, 45)
@@ -87,6 +87,22 @@ def test_stagger_spreads_the_first_episode_ends_and_keeps_later_ones_whole():
     # The stagger cuts episodes short without changing where they start.
     assert torch.equal(plain_obs, staggered_obs)
     plain.close(), staggered.close()
+
+
+def test_a_stagger_step_makes_the_staggered_episodes_end_in_groups():
+    robot = {"arm": load_robot_config("generic2")}
+    env = UNNEnv(Reacher(robot, time_limit=20, stagger_step=5), batch_size=16, seed=3, stagger=True)
+    _, ends = _episode_ends(env, 45)
+    firsts = [e[0] for e in ends]
+    assert set(firsts) <= {5, 10, 15, 20} and len(set(firsts)) >= 3
+    assert all(e[1:] == list(range(e[0] + 20, 46, 20)) for e in ends)
+    env.close()
+
+
+@pytest.mark.parametrize("step", [0, 2.5, True])
+def test_a_bad_stagger_step_is_named(step):
+    with pytest.raises(ValueError, match="stagger_step must be a whole number"):
+        Reacher({"arm": load_robot_config("generic2")}, stagger_step=step)
 
 
 def _still_paddle_tennis(**serve):

@@ -10,3 +10,4 @@ ik_scale: 0.5                 # rad, where ik_match is 1/2
 reach_scale: 0.1              # m, where reach is 1/e
 orient_scale: 0.3             # rad, where orient is 1/e
 spacing: 1.0                  # m between limb bases (several limbs only)
+stagger_step: 10              # training's staggered episodes end, and reset, in groups every 10 steps (a reset solves an IK)

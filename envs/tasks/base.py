@@ -48,6 +48,10 @@ class Task(abc.ABC):
     metric_names: tuple[str, ...] = ()
     #: the body a rollout video's camera follows, for robots that travel; a fixed camera when None.
     camera_body: str | None = None
+    #: the training env's staggered first episodes are cut short by a multiple of this many steps,
+    #: so simulations whose episodes end at the time limit reset together, in groups: for tasks
+    #: whose resets cost about the same whatever the number of simulations reset.
+    stagger_step: int = 1
 
     def __init__(self, robots: Mapping[str, RobotConfig], reward_weights: Mapping[str, float], time_limit: int):
         if set(robots) != set(self.limb_kinds):

@@ -74,6 +74,10 @@ class Reacher(Task):
         reach_scale: distance (m) at which ``reach`` falls to 1/e.
         orient_scale: angle (rad) at which ``orient`` falls to 1/e.
         spacing: distance (m) between the bases of consecutive limbs along y.
+        stagger_step: see :attr:`Task.stagger_step`. Each reset solves the targets' IK, 60 solver
+            iterations whose cost hardly depends on how many simulations it solves for; with a reset
+            in every step (staggered episodes one step apart) a collection step took about four
+            times as long as unstaggered (``results/throughput.md``).
     """
 
     name = "reacher"
@@ -92,10 +96,14 @@ class Reacher(Task):
         reach_scale: float = 0.1,
         orient_scale: float = 0.3,
         spacing: float = 1.0,
+        stagger_step: int = 10,
     ):
         self.limb_kinds = {name: ("arm", "leg") for name in robots}
         self.task_obs_dim = 7 * len(robots)
         super().__init__(robots, reward_weights or {"ik_match": 1.0}, time_limit)
+        if isinstance(stagger_step, bool) or not isinstance(stagger_step, int) or stagger_step < 1:
+            raise ValueError(f"stagger_step must be a whole number of policy steps >= 1, got {stagger_step!r}")
+        self.stagger_step = stagger_step
         posture = dict(posture or {})
         unknown = set(posture) - set(robots)
         if unknown:
