@@ -2,17 +2,15 @@
 import numpy as np
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from torchrl.envs.utils import check_env_specs
 
 from unn_rl import keys
-from unn_rl.conf import CONF_DIR
 from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.reacher import Reacher
 from unn_rl.envs.tasks.tennis import Tennis
 from unn_rl.envs.unn_env import INFO, UNNEnv
-from unn_rl.experiment import check_config, make_env
+from unn_rl.experiment import make_env, settings_from_overrides
 
 KINDS = {name: load_robot_config(name).kind for name in available_robots()}
 PAIRINGS = [(Reacher, n) for n, k in KINDS.items() if k in ("arm", "leg")] + \
@@ -172,10 +170,7 @@ def test_a_derived_quantity_is_computed_once_per_physics_state():
 
 
 def _settings(*overrides):
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["env.batch_size=2", *overrides])
-    cfg.run_dir = "unused"
-    return check_config(cfg)
+    return settings_from_overrides(["env.batch_size=2", *overrides])
 
 
 @pytest.mark.parametrize("override, staggered", [([], True), (["env.stagger_episodes=false"], False)])
