@@ -71,8 +71,10 @@ class Limb:
             scale = np.array([keys.COMMAND_LINEAR_SCALE] * 3 + [keys.COMMAND_ANGULAR_SCALE] * 3)
         else:
             scale = np.array([model.actuator_ctrlrange[a, 1] for a in actuators])
-        return cls(name=name, robot=robot, chain=chain, qpos_indices=chain.qpos_indices.numpy(),
-                   dof_indices=chain.dof_indices.numpy(), actuator_indices=np.array(actuators), action_scale=scale)
+        # Copies, not views of the chain's buffers: a multi-process collector moves those buffers to
+        # shared memory (``share_memory_``), which frees the storage a view would still point to.
+        return cls(name=name, robot=robot, chain=chain, qpos_indices=chain.qpos_indices.numpy().copy(),
+                   dof_indices=chain.dof_indices.numpy().copy(), actuator_indices=np.array(actuators), action_scale=scale)
 
     @property
     def nq(self) -> int:

@@ -169,6 +169,19 @@ def test_a_derived_quantity_is_computed_once_per_physics_state():
     env.close()
 
 
+def test_the_limbs_indices_survive_their_chain_moving_to_shared_memory():
+    # TorchRL's multi-process collector calls share_memory_() on the policy, whose input modules
+    # hold the env's chains: the limbs' indices must not be views of the storage that frees.
+    env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=2)
+    limb = env.limbs[0]
+    qpos_indices, dof_indices = limb.chain.qpos_indices.tolist(), limb.chain.dof_indices.tolist()
+    limb.chain.share_memory()
+    torch.zeros(4096, dtype=torch.int64).fill_(-1)  # new allocations may reuse the freed storage
+    assert limb.qpos_indices.tolist() == qpos_indices and limb.dof_indices.tolist() == dof_indices
+    env.reset()
+    env.close()
+
+
 def _settings(*overrides):
     return settings_from_overrides(["env.batch_size=2", *overrides])
 
