@@ -4,6 +4,7 @@ One command, from the repository root (nothing else running)::
 
     python -m benchmarks.ppo_phases            # batch 256, 6 PPO batches, the first one not counted
     python -m benchmarks.ppo_phases --noise-time-constant 0.5   # correlated exploration noise
+    python -m benchmarks.ppo_phases --collector-workers 2       # two collector processes of 128 simulations
 
 It builds the same parts :func:`unn_rl.ppo.train` uses (the collector over the batched env, GAE,
 ClipPPOLoss on :func:`~unn_rl.ppo.loss_actor`, Adam) and times each phase of a batch: collection,
@@ -15,11 +16,12 @@ from __future__ import annotations
 
 import argparse
 import collections
+import functools
 import json
 import time
 
 import torch
-from torchrl.collectors import Collector
+from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 
@@ -30,7 +32,8 @@ from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_t
 
 
 def phase_times(batch: int, batches: int, update_threads: int | None = None, compile_policy: bool = False,
-                compile_loss: bool = False, noise_time_constant_s: float = 0.0) -> dict[str, float]:
+                compile_loss: bool = False, noise_time_constant_s: float = 0.0,
+                collector_workers: int = 0) -> dict[str, float]:
     """Milliseconds per PPO batch of each phase, averaged over ``batches`` after a first uncounted one.
 
     Args:
@@ -42,9 +45,17 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
         compile_loss: ``torch.compile`` the loss module (the backward is compiled with it).
         noise_time_constant_s: ``ppo.noise_time_constant_s``, the exploration noise's time
             constant (0: white).
+        collector_workers: ``ppo.collector_workers``: 0 collects in this process; n splits the
+            ``batch`` simulations over n collector processes (TorchRL's MultiSyncCollector), each
+            stepping its physics on one thread; the update then runs on the env's two threads.
     """
-    env = make_tennis_env(batch)
-    threads = env.physics.nthread if update_threads is None else update_threads
+    if collector_workers:
+        worker_env = functools.partial(make_tennis_env, batch // collector_workers, nthread=1)
+        env = worker_env()
+        threads = 2 if update_threads is None else update_threads
+    else:
+        env = make_tennis_env(batch)
+        threads = env.physics.nthread if update_threads is None else update_threads
     frames_per_batch = table1_ppo_settings(1, threads).frames_per_batch
     cfg = table1_ppo_settings((batches + 1) * frames_per_batch, threads)
     policy = make_mode_policy(UNNMode(), env, cfg.frames_per_batch)
@@ -54,9 +65,17 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
     params = list(policy.trainable) + list(critic.parameters())
     optimizer = torch.optim.Adam(params, lr=cfg.lr, eps=1e-5)
     correlation = noise_correlation(noise_time_constant_s, env.control_rate)
-    collector = Collector(env, collection_policy(policy.actor, correlation), frames_per_batch=cfg.frames_per_batch,
-                          total_frames=cfg.total_frames, auto_register_policy_transforms=False,
-                          compile_policy={"dynamic": False} if compile_policy else None)
+    compile_kwargs = {"dynamic": False} if compile_policy else None
+    if collector_workers:
+        # As unn_rl.ppo.train builds it.
+        collector = MultiSyncCollector([worker_env] * collector_workers, collection_policy(policy.actor, correlation),
+                                       frames_per_batch=cfg.frames_per_batch, total_frames=cfg.total_frames,
+                                       device="cpu", storing_device="cpu", cat_results=0,
+                                       auto_register_policy_transforms=False, compile_policy=compile_kwargs)
+    else:
+        collector = Collector(env, collection_policy(policy.actor, correlation), frames_per_batch=cfg.frames_per_batch,
+                              total_frames=cfg.total_frames, auto_register_policy_transforms=False,
+                              compile_policy=compile_kwargs)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     totals: dict[str, float] = collections.defaultdict(float)
@@ -85,6 +104,9 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
                     torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
                     optimizer.step()
                     totals["optimizer_step"] += clock() - start
+        start = clock()
+        collector.update_policy_weights_()
+        totals["weight_sync"] += clock() - start
         if index == 0:
             totals.clear()  # the first batch, collection and update, pays for warm-up
     collector.shutdown()
@@ -114,12 +136,14 @@ def main(argv: list[str] | None = None) -> None:
                         help="torch threads of the update phases (0: the collection's 1); default: the physics threads")
     parser.add_argument("--compile-policy", action="store_true", help="torch.compile the collection policy")
     parser.add_argument("--compile-loss", action="store_true", help="torch.compile the PPO loss")
+    parser.add_argument("--collector-workers", type=int, default=0,
+                        help="collector processes sharing the batch (ppo.collector_workers); 0: this process")
     parser.add_argument("--noise-time-constant", type=float, default=0.0,
                         help="s, exploration noise correlated in time (ppo.noise_time_constant_s); 0: white")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     figures = phase_times(args.batch, args.batches, args.update_threads, args.compile_policy, args.compile_loss,
-                          args.noise_time_constant)
+                          args.noise_time_constant, args.collector_workers)
     print(json.dumps({name: round(value, 1) for name, value in figures.items()}))
 
 
