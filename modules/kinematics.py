@@ -116,10 +116,11 @@ class KinematicChain(torch.nn.Module):
         buffer("site_rot", quat_to_matrix(torch.as_tensor(model.site_quat[site_id], dtype=torch.float64)).numpy())
         # Precomputed for speed: Rodrigues' K and K^2 of each hinge, which bodies and joints sit
         # at their parent's origin without rotation, and which DoFs translate.
-        k = skew(torch.as_tensor(np.array(axes), dtype=torch.float64))
-        buffer("joint_k", k.numpy())
-        buffer("joint_k2", (k @ k).numpy())
         self._hinge_rows = [row for joints in self._bodies for jtype, _, row in joints if jtype == _HINGE]
+        k = skew(torch.as_tensor(np.array(axes), dtype=torch.float64).reshape(-1, 3))[self._hinge_rows]
+        buffer("hinge_k", k.numpy())
+        buffer("hinge_k2", (k @ k).numpy())
+        buffer("hinge_eye", np.eye(3))
         self._hinge_offsets = [off for joints in self._bodies for jtype, off, _ in joints if jtype == _HINGE]
         self._hinge_index = {row: i for i, row in enumerate(self._hinge_rows)}
         self._identity_body = [bool(np.allclose(r, np.eye(3))) for r in body_rot]
@@ -156,10 +157,16 @@ class KinematicChain(torch.nn.Module):
         batch = qpos.shape[:-1]
         pos = torch.zeros(*batch, 3, dtype=dtype, device=qpos.device)
         rot = torch.eye(3, dtype=dtype, device=qpos.device).expand(*batch, 3, 3)
-        # One sin/cos for every hinge of the chain; Rodrigues' matrices K and K^2 are precomputed.
+        # Every hinge's rotation at once, by Rodrigues' formula R = I + sin(a) K + (1 - cos(a)) K^2
+        # with K and K^2 precomputed: the walk below then costs one matmul per hinge. Small
+        # batches are dominated by the number of torch calls, not by their size.
         if self._hinge_rows:
             angles = qpos[..., self._hinge_offsets] - self.joint_qpos0[self._hinge_rows]
-            sines, cosines = torch.sin(angles)[..., None, None], 1 - torch.cos(angles)[..., None, None]
+            hinge_rot = (self.hinge_eye + torch.sin(angles)[..., None, None] * self.hinge_k
+                         + (1 - torch.cos(angles))[..., None, None] * self.hinge_k2).unbind(-3)
+        # Rows of the model's constants, taken apart once rather than indexed in the walk.
+        body_pos, body_rot = self.body_pos.unbind(0), self.body_rot.unbind(0)
+        joint_pos, joint_axis = self.joint_pos.unbind(0), self.joint_axis.unbind(0)
         dof_axes, dof_anchors, dof_slides = [], [], []  # per DoF: world axis, anchor, is_translation
         for k, joints in enumerate(self._bodies):
             if joints and joints[0][0] == _FREE:
@@ -170,28 +177,28 @@ class KinematicChain(torch.nn.Module):
                 dof_anchors += [pos] * 6
                 dof_slides += [True] * 3 + [False] * 3
                 continue
-            pos = pos + _rotate(rot, self.body_pos[k])
+            pos = pos + _rotate(rot, body_pos[k])
             if not self._identity_body[k]:
-                rot = rot @ self.body_rot[k]
+                rot = rot @ body_rot[k]
             for jtype, off, row in joints:
                 offset = self._joint_offset[row]
-                anchor = pos + _rotate(rot, self.joint_pos[row]) if offset else pos
+                anchor = pos + _rotate(rot, joint_pos[row]) if offset else pos
                 if jtype == _SLIDE:
-                    axis = _rotate(rot, self.joint_axis[row])
+                    axis = _rotate(rot, joint_axis[row])
                     pos = pos + axis * (qpos[..., off] - self.joint_qpos0[row])[..., None]
                     dof_axes.append(axis), dof_anchors.append(anchor), dof_slides.append(True)
                     continue
                 if jtype == _HINGE:
-                    h = self._hinge_index[row]
-                    rot = rot + rot @ (sines[..., h, :, :] * self.joint_k[row] + cosines[..., h, :, :] * self.joint_k2[row])
-                    dof_axes.append(_rotate(rot, self.joint_axis[row]))
+                    rot = rot @ hinge_rot[self._hinge_index[row]]
+                    if jacobian:
+                        dof_axes.append(_rotate(rot, joint_axis[row]))
                     dof_anchors.append(anchor), dof_slides.append(False)
                 else:  # ball
                     rot = rot @ quat_to_matrix(qpos[..., off : off + 4])
                     dof_axes += list(rot.unbind(-1))
                     dof_anchors += [anchor] * 3
                     dof_slides += [False] * 3
-                pos = anchor - _rotate(rot, self.joint_pos[row]) if offset else anchor
+                pos = anchor - _rotate(rot, joint_pos[row]) if offset else anchor
         tip_pos = pos + _rotate(rot, self.site_pos)
         tip_rot = rot @ self.site_rot
         if not jacobian:
