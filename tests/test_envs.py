@@ -175,6 +175,8 @@ def test_the_limbs_indices_survive_their_chain_moving_to_shared_memory():
     env = UNNEnv(Tennis({"arm": load_robot_config("kuka")}), batch_size=2)
     limb = env.limbs[0]
     qpos_indices, dof_indices = limb.chain.qpos_indices.tolist(), limb.chain.dof_indices.tolist()
+    assert not np.shares_memory(limb.qpos_indices, limb.chain.qpos_indices.numpy())
+    assert not np.shares_memory(limb.dof_indices, limb.chain.dof_indices.numpy())
     limb.chain.share_memory()
     torch.zeros(4096, dtype=torch.int64).fill_(-1)  # new allocations may reuse the freed storage
     assert limb.qpos_indices.tolist() == qpos_indices and limb.dof_indices.tolist() == dof_indices
