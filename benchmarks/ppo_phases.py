@@ -21,14 +21,13 @@ import json
 import time
 
 import torch
-from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 
 from benchmarks.ppo_runs import make_tennis_env, table1_ppo_settings
 from unn_rl.exploration import noise_correlation
 from unn_rl.modes import UNNMode, make_mode_policy
-from unn_rl.ppo import collection_policy, make_loss, make_value_network, torch_threads
+from unn_rl.ppo import collection_policy, make_collector, make_loss, make_value_network, torch_threads
 
 
 def phase_times(batch: int, batches: int, update_threads: int | None = None, compile_policy: bool = False,
@@ -47,12 +46,13 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
             constant (0: white).
         collector_workers: ``ppo.collector_workers``: 0 collects in this process; n splits the
             ``batch`` simulations over n collector processes (TorchRL's MultiSyncCollector), each
-            stepping its physics on one thread; the update then runs on the env's two threads.
+            stepping its physics on one thread; the update then runs on n threads.
     """
     if collector_workers:
         worker_env = functools.partial(make_tennis_env, batch // collector_workers, nthread=1)
         env = worker_env()
-        threads = 2 if update_threads is None else update_threads
+        # The update gets the cores the workers step their physics on, as one process's gets its physics threads.
+        threads = collector_workers if update_threads is None else update_threads
     else:
         env = make_tennis_env(batch)
         threads = env.physics.nthread if update_threads is None else update_threads
@@ -65,17 +65,9 @@ def phase_times(batch: int, batches: int, update_threads: int | None = None, com
     params = list(policy.trainable) + list(critic.parameters())
     optimizer = torch.optim.Adam(params, lr=cfg.lr, eps=1e-5)
     correlation = noise_correlation(noise_time_constant_s, env.control_rate)
-    compile_kwargs = {"dynamic": False} if compile_policy else None
-    if collector_workers:
-        # As unn_rl.ppo.train builds it.
-        collector = MultiSyncCollector([worker_env] * collector_workers, collection_policy(policy.actor, correlation),
-                                       frames_per_batch=cfg.frames_per_batch, total_frames=cfg.total_frames,
-                                       device="cpu", storing_device="cpu", cat_results=0,
-                                       auto_register_policy_transforms=False, compile_policy=compile_kwargs)
-    else:
-        collector = Collector(env, collection_policy(policy.actor, correlation), frames_per_batch=cfg.frames_per_batch,
-                              total_frames=cfg.total_frames, auto_register_policy_transforms=False,
-                              compile_policy=compile_kwargs)
+    collector = make_collector(env, collection_policy(policy.actor, correlation), cfg.frames_per_batch,
+                               cfg.total_frames, [worker_env] * collector_workers if collector_workers else None,
+                               compile_policy={"dynamic": False} if compile_policy else None)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     totals: dict[str, float] = collections.defaultdict(float)

@@ -163,6 +163,35 @@ def torch_threads(n: int) -> Iterator[None]:
         torch.set_num_threads(previous)
 
 
+def make_collector(env: EnvBase, policy: ProbabilisticTensorDictSequential, frames_per_batch: int, total_frames: int,
+                   env_factories: Sequence[Callable[[], EnvBase]] | None = None,
+                   compile_policy: dict | None = None) -> Collector | MultiSyncCollector:
+    """The collector of a PPO run: TorchRL's ``Collector`` over ``env``, or with ``env_factories``
+    a ``MultiSyncCollector`` with one worker process per factory.
+
+    Args:
+        env: the batched env (unused with ``env_factories``).
+        policy: the collection policy (:func:`collection_policy`).
+        frames_per_batch: frames per collected batch.
+        total_frames: frames to collect in all.
+        env_factories: one env constructor per worker; None collects in this process.
+        compile_policy: ``torch.compile`` keyword arguments for the policy (the collectors'
+            ``compile_policy``); None runs it eagerly.
+
+    Returns:
+        The collector; its batches are shaped (simulations, time).
+    """
+    # The pipelines are feed-forward: they need none of the env transforms (InitTracker, primers)
+    # the collector would otherwise look for and warn about.
+    common = dict(frames_per_batch=frames_per_batch, total_frames=total_frames, device="cpu", storing_device="cpu",
+                  auto_register_policy_transforms=False, compile_policy=compile_policy)
+    if env_factories:
+        # Each worker's batch is concatenated along the simulations (cat_results=0): the batch
+        # stays (simulations, time), as with one process.
+        return MultiSyncCollector(list(env_factories), policy, cat_results=0, **common)
+    return Collector(env, policy, **common)
+
+
 class EpisodeTracker:
     """Sums rewards per simulation across batches and reports the episodes that end.
 
@@ -273,20 +302,10 @@ def train(
         return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": float("nan"),
                 "checkpoint": ckpt_path, "csv": logger.csv_path}
 
-    # The pipelines are feed-forward: they need none of the env transforms (InitTracker, primers)
-    # the collector would otherwise look for and warn about.
     total = remaining_batches * cfg.frames_per_batch
     correlation = noise_correlation(cfg.noise_time_constant_s, env.control_rate) if cfg.noise_time_constant_s else 0.0
-    policy = collection_policy(actor, correlation)
-    if workers:
-        # Each worker's batch is concatenated along the simulations (cat_results=0): the batch
-        # stays (simulations, time), as with one process.
-        collector = MultiSyncCollector(list(env_factories), policy, frames_per_batch=cfg.frames_per_batch,
-                                       total_frames=total, device="cpu", storing_device="cpu", cat_results=0,
-                                       auto_register_policy_transforms=False)
-    else:
-        collector = Collector(env, policy, frames_per_batch=cfg.frames_per_batch, total_frames=total, device="cpu",
-                              storing_device="cpu", auto_register_policy_transforms=False)
+    collector = make_collector(env, collection_policy(actor, correlation), cfg.frames_per_batch, total,
+                               env_factories if workers else None)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
     episodes = EpisodeTracker(n_sims)
