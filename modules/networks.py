@@ -6,6 +6,10 @@ output, and a state-independent ``log_std`` parameter. When the stage is trained
 (loc, std) is sampled; when it runs frozen, its output is ``tanh(loc)`` (TanhNormal's deterministic
 sample), so one set of weights serves both. A network is rebuilt from its ``architecture`` dict.
 
+A network's outputs may be bounded tighter than [-1, 1] (``output_bound``): the TanhNormal then
+spans [-bound, bound] and the frozen output is ``bound * tanh(loc)``. The bound is part of the
+architecture, so a task module keeps it on every robot it is loaded on.
+
 A network may have an analytic *prior* (residual policy learning): a module of the same inputs
 whose action, in [-1, 1], the network corrects: ``loc = atanh(PRIOR_SHRINK * prior(x)) + mlp(x)``.
 The prior is named in the architecture (``prior: "dls"``) but not stored: it depends on where the
@@ -46,6 +50,7 @@ class GaussianMLP(nn.Module):
         init_log_std: initial log standard deviation of the Gaussian head.
         prior: the kind of analytic prior the network corrects (None or ``"dls"``); attach the
             prior module with :meth:`attach_prior` before use.
+        output_bound: every output lies in [-output_bound, output_bound], in (0, 1].
     """
 
     def __init__(
@@ -56,10 +61,16 @@ class GaussianMLP(nn.Module):
         activation: str = "tanh",
         init_log_std: float = -0.5,
         prior: str | None = None,
+        output_bound: float = 1.0,
     ):
         super().__init__()
         if prior not in PRIORS:
             raise ValueError(f"unknown prior {prior!r}; priors are {PRIORS}")
+        if not 0 < output_bound <= 1:
+            raise ValueError(f"output_bound must be in (0, 1], got {output_bound}")
+        if prior is not None and output_bound != 1:
+            raise ValueError("a network with a prior corrects actions in [-1, 1]; it takes no output_bound")
+        self.output_bound = float(output_bound)
         self.in_dims, self.out_dim, self.hidden, self.activation = tuple(in_dims), out_dim, tuple(hidden), activation
         self.prior_kind = prior
         self.prior: nn.Module | None = None
@@ -74,7 +85,8 @@ class GaussianMLP(nn.Module):
     def architecture(self) -> dict[str, Any]:
         """What :func:`build_network` needs to rebuild this network."""
         return {"class": "GaussianMLP", "in_dims": list(self.in_dims), "out_dim": self.out_dim,
-                "hidden": list(self.hidden), "activation": self.activation, "prior": self.prior_kind}
+                "hidden": list(self.hidden), "activation": self.activation, "prior": self.prior_kind,
+                "output_bound": self.output_bound}
 
     def attach_prior(self, prior: nn.Module) -> GaussianMLP:
         """Gives the network its prior module (taking the network's inputs, returning actions in [-1, 1])."""
@@ -102,14 +114,15 @@ class GaussianMLP(nn.Module):
 
 
 class DeterministicHead(nn.Module):
-    """Runs a :class:`GaussianMLP` frozen: its output is ``tanh(loc)``."""
+    """Runs a :class:`GaussianMLP` frozen: its output is ``output_bound * tanh(loc)``."""
 
     def __init__(self, network: GaussianMLP):
         super().__init__()
         self.network = network
 
     def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
-        return torch.tanh(self.network.loc(*inputs))
+        out = torch.tanh(self.network.loc(*inputs))
+        return out if self.network.output_bound == 1.0 else self.network.output_bound * out
 
 
 def build_network(architecture: dict[str, Any]) -> nn.Module:
@@ -118,5 +131,6 @@ def build_network(architecture: dict[str, Any]) -> nn.Module:
     cls = arch.pop("class")
     if cls != "GaussianMLP":
         raise ValueError(f"unknown network class {cls!r} in architecture {architecture}")
+    # Modules stored before bounds existed have none: their outputs span [-1, 1].
     return GaussianMLP(tuple(arch["in_dims"]), arch["out_dim"], tuple(arch["hidden"]), arch["activation"],
-                       prior=arch.get("prior"))
+                       prior=arch.get("prior"), output_bound=arch.get("output_bound", 1.0))

@@ -32,7 +32,18 @@ def task_contract(limbs: Sequence[str], owner: str, task_obs_dim: int, control_r
     )
 
 
-def make_task_network(n_limbs: int, task_obs_dim: int) -> GaussianMLP:
-    """A fresh task network for ``n_limbs`` effectors and a task observation of ``task_obs_dim``."""
+def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.0) -> GaussianMLP:
+    """A fresh task network.
+
+    Args:
+        n_limbs: effectors it commands.
+        task_obs_dim: size of the task observation.
+        command_bound: every command component lies in [-command_bound, command_bound] of the
+            command encoding's range (:data:`unn_rl.keys.COMMAND_LINEAR_SCALE` m/s and
+            :data:`unn_rl.keys.COMMAND_ANGULAR_SCALE` rad/s at 1).
+
+    Returns:
+        The network, its outputs the limbs' commands concatenated.
+    """
     return GaussianMLP((keys.EFFECTOR_STATE_DIM,) * n_limbs + (task_obs_dim,), keys.COMMAND_DIM * n_limbs,
-                       hidden=TASK_HIDDEN)
+                       hidden=TASK_HIDDEN, output_bound=command_bound)

@@ -14,7 +14,7 @@ from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.reacher import Reacher
 from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modules.input_module import ForwardKinematics, input_contract, make_input_module
-from unn_rl.modules.networks import make_mlp
+from unn_rl.modules.networks import GaussianMLP, make_mlp
 from unn_rl.modules.output_module import (
     make_frozen_output_module,
     make_identity_output_module,
@@ -86,6 +86,40 @@ def test_task_module_contract_frozen_and_trained(kuka_env):
         assert td_in["arm", "command"].shape == (BATCH, 6)
         assert td_in["arm", "command"].abs().max() <= 1
         assert (keys.sample_log_prob(keys.TASK_STAGE) in td_in.keys(True)) == trained
+
+
+def test_a_bounded_task_module_commands_within_its_bound_trained_frozen_and_stored(kuka_env, tmp_path):
+    td = make_input_module("arm", kuka_env.limbs[0].chain)(kuka_env.reset())
+    network = make_task_network(1, 7, command_bound=0.25)
+    with torch.no_grad():  # a mean far outside the bound, so an unbounded stage would show it
+        network.mlp[-1].bias.fill_(3.0)
+    commands = {}
+    for trained in (False, True):
+        stage = network_stage(network, keys.TASK_STAGE, task_in_keys(["arm"]), [keys.command("arm")], [6], trained)
+        for exploration in (ExplorationType.RANDOM, ExplorationType.DETERMINISTIC):
+            td_in = only(td, task_in_keys(["arm"]))
+            with set_exploration_type(exploration):
+                for module in stage:
+                    td_in = module(td_in)
+            commands[trained, exploration] = td_in["arm", "command"]
+            assert td_in["arm", "command"].abs().max() <= 0.25
+    frozen = commands[False, ExplorationType.DETERMINISTIC]
+    with torch.no_grad():
+        loc = network.loc(*(td.get(key) for key in task_in_keys(["arm"])))
+    assert loc.min() > 2  # tanh(loc) > 0.96: without the bound the command would be near 1
+    torch.testing.assert_close(frozen, 0.25 * torch.tanh(loc))
+    torch.testing.assert_close(commands[True, ExplorationType.DETERMINISTIC], frozen)
+    contract = task_contract(["arm"], "reacher", 7, kuka_env.control_rate)
+    loaded = load_module(save_module(tmp_path / "bounded", network, contract, owner_kind="task"), contract)
+    assert loaded.output_bound == 0.25
+
+
+def test_an_output_bound_outside_0_1_or_with_a_prior_is_refused():
+    for bound in (0.0, -0.5, 1.5):
+        with pytest.raises(ValueError, match="output_bound must be in"):
+            make_task_network(1, 7, command_bound=bound)
+    with pytest.raises(ValueError, match="takes no output_bound"):
+        GaussianMLP((6,), 5, prior="dls", output_bound=0.5)
 
 
 def test_learned_and_identity_output_module_contracts(kuka_env):

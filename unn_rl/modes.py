@@ -134,13 +134,32 @@ class CommandTracking:
 
 
 @dataclasses.dataclass
-class UNNMode(CommandTracking):
+class FreshTaskModule(CommandTracking):
+    """What a mode that trains a fresh task module sets: tracking, and the commands' bound.
+
+    Attributes:
+        command_bound: each command component lies in [-command_bound, command_bound] of the
+            command encoding's range (1: the whole range, 2 m/s and 2 rad/s). A task module that
+            cannot command more than a robot carries out cannot rely on how that robot's
+            saturated joints move. The bound is stored with the module.
+        tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
+    """
+
+    command_bound: float = 1.0
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_field(0 < self.command_bound <= 1, "command_bound", f"must be in (0, 1], got {self.command_bound}")
+
+
+@dataclasses.dataclass
+class UNNMode(FreshTaskModule):
     """``mode=unn``: a fresh task module trained with the robot's frozen modules.
 
     Attributes:
         output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
             squares) or a folder holding ``<robot>_output.unnmod``.
-        tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
+        command_bound, tracking_weight, alpha, angular_weight: see :class:`FreshTaskModule`.
     """
 
     name: str = "unn"
@@ -152,12 +171,12 @@ class UNNMode(CommandTracking):
 
 
 @dataclasses.dataclass
-class HCLMode(CommandTracking):
+class HCLMode(FreshTaskModule):
     """``mode=hcl``: a fresh task module trained on the HCL virtual robot (identity robot modules).
 
     Attributes:
         robot: the virtual robot's config, put on every limb of the task.
-        tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
+        command_bound, tracking_weight, alpha, angular_weight: see :class:`FreshTaskModule`.
     """
 
     name: str = "hcl"
@@ -371,7 +390,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
-        task = make_task_network(len(limbs), env.task.task_obs_dim)
+        task = make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound)
         tracking = mode.tracking_weight > 0
         actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE, keep_intermediate=tracking or keep_intermediate)
         transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,

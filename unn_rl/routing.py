@@ -1,7 +1,8 @@
 """Wiring a network into a stage: frozen (deterministic) or trained (sampled), and the router
 that splits the stage's flat output into per-limb keys.
 
-A frozen stage writes ``tanh(loc)`` under ``(stage, "flat")``. The trained stage writes its
+A frozen stage writes ``tanh(loc)`` under ``(stage, "flat")`` (times the network's
+``output_bound``, where it has one below 1; the TanhNormal spans the same range). The trained stage writes its
 TanhNormal parameters under ``(stage, "loc")`` / ``(stage, "scale")``, samples ``(stage,
 "sample")`` with its log-probability ``(stage, "sample_log_prob")`` (summed over dimensions, as
 PPO needs), and the router copies slices of the flat vector to the per-limb keys.
@@ -47,12 +48,13 @@ def network_stage(
         in_keys: the network's inputs, in order.
         out_keys: the per-limb keys the flat output is split into.
         out_sizes: the size of each of those.
-        trained: sample from a TanhNormal (the trained stage) or output tanh(loc) (frozen).
+        trained: sample from a TanhNormal (the trained stage) or output its mode (frozen).
 
     Returns:
         The stage's modules, in order.
     """
     flat = keys.sample(stage) if trained else keys.stage_key(stage, keys.FLAT)
+    bound = getattr(network, "output_bound", 1.0)
     if trained:
         head = [
             TensorDictModule(network, in_keys=list(in_keys),
@@ -61,7 +63,7 @@ def network_stage(
                 in_keys={"loc": keys.stage_key(stage, keys.LOC), "scale": keys.stage_key(stage, keys.SCALE)},
                 out_keys=[flat],
                 distribution_class=TanhNormal,
-                distribution_kwargs={"low": -1.0, "high": 1.0},
+                distribution_kwargs={"low": -bound, "high": bound},
                 return_log_prob=True,
                 log_prob_key=keys.sample_log_prob(stage),
             ),

@@ -2,6 +2,7 @@
 # Every limb of the task gets the virtual robot named here, whatever `robot` says.
 name: hcl
 robot: hcl
+command_bound: 1.0            # each command component within this share of the encoding's range (2 m/s, 2 rad/s)
 tracking_weight: 0.0          # Eq. 15 tracking of the task module's own commands, added to the task reward
 alpha: 50.0                   # 1/m
 angular_weight: 0.25          # m per radian
