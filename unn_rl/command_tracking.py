@@ -7,8 +7,9 @@ with ``mode.task_module=...`` runs a stored task module zero-shot), for ``--step
 batch of test episodes at the mode, and prints one Markdown row per window of steps: the mean
 commanded linear effector speed, the speed the effector reached at the next step, the norm of
 their difference, Eq. 15's tracking value (:mod:`unn_rl.recovery`, with the defaults of
-:class:`~unn_rl.modes.CommandTracking`), and
-the mean of each of the task's reward terms and metrics.
+:class:`~unn_rl.modes.CommandTracking`), for a task of two effectors their relative speed along
+the line between them, commanded and reached (the *stretch*: holding one object, a commanded
+stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics.
 
 Usage::
 
@@ -27,6 +28,7 @@ from unn_rl.envs.unn_env import INFO
 from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.recovery import TRACKING, make_residual_reward
+from unn_rl.squeeze import stretch
 
 
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000) -> str:
@@ -63,6 +65,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
             figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
                        "difference (m/s)": (commanded - reached).norm(dim=-1).mean(),
                        "Eq. 15 tracking": tracking(stepped.clone())["next", INFO, TRACKING].mean()}
+            if len(effectors) == 2:
+                figures.update(_stretch(effectors, stepped, commanded, reached))
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
             per_step.append(figures)
     env.close()
@@ -73,6 +77,13 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         means = [torch.stack([row[n] for row in per_step[start:end]]).mean().item() for n in names]
         lines.append(f"| {start}-{end} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
     return "\n".join(lines)
+
+
+def _stretch(effectors, stepped, commanded: torch.Tensor, reached: torch.Tensor) -> dict[str, torch.Tensor]:
+    """Two effectors' stretch (:func:`unn_rl.squeeze.stretch`), commanded and reached, in m/s."""
+    positions = [limb.chain(stepped[keys.joint_pos(limb.name)])[0] for limb in effectors]
+    return {"commanded stretch (m/s)": stretch(*positions, *commanded).abs().mean(),
+            "reached stretch (m/s)": stretch(*positions, *reached).abs().mean()}
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -46,6 +46,7 @@ from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline
 from unn_rl.recovery import make_residual_reward
+from unn_rl.squeeze import make_squeeze_penalty
 from unn_rl.store import PRETRAINED_DIR, load_module, read_module
 
 OUTPUT_SOURCES = ("pretrained", "analytic")
@@ -142,14 +143,18 @@ class FreshTaskModule(CommandTracking):
             command encoding's range (1: the whole range, 2 m/s and 2 rad/s). A task module that
             cannot command more than a robot carries out cannot rely on how that robot's
             saturated joints move. The bound is stored with the module.
+        squeeze_weight: reward per m/s of two effectors' commanded stretch that they do not carry
+            out (:mod:`unn_rl.squeeze`); 0 trains without it. Needs a task of two effectors.
         tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
     """
 
     command_bound: float = 1.0
+    squeeze_weight: float = 0.0
 
     def __post_init__(self):
         super().__post_init__()
         check_field(0 < self.command_bound <= 1, "command_bound", f"must be in (0, 1], got {self.command_bound}")
+        check_field(self.squeeze_weight >= 0, "squeeze_weight", f"must be >= 0, got {self.squeeze_weight}")
 
 
 @dataclasses.dataclass
@@ -159,7 +164,8 @@ class UNNMode(FreshTaskModule):
     Attributes:
         output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
             squares) or a folder holding ``<robot>_output.unnmod``.
-        command_bound, tracking_weight, alpha, angular_weight: see :class:`FreshTaskModule`.
+        command_bound, squeeze_weight, tracking_weight, alpha, angular_weight: see
+            :class:`FreshTaskModule`.
     """
 
     name: str = "unn"
@@ -176,7 +182,8 @@ class HCLMode(FreshTaskModule):
 
     Attributes:
         robot: the virtual robot's config, put on every limb of the task.
-        command_bound, tracking_weight, alpha, angular_weight: see :class:`FreshTaskModule`.
+        command_bound, squeeze_weight, tracking_weight, alpha, angular_weight: see
+            :class:`FreshTaskModule`.
     """
 
     name: str = "hcl"
@@ -391,10 +398,15 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
         task = make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound)
-        tracking = mode.tracking_weight > 0
-        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE, keep_intermediate=tracking or keep_intermediate)
-        transform = (make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
-                                          env_reward_weight=1.0) if tracking else None)
+        transforms = []
+        if mode.tracking_weight > 0:
+            transforms.append(make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
+                                                   env_reward_weight=1.0))
+        if mode.squeeze_weight > 0:
+            transforms.append(make_squeeze_penalty(env, mode.squeeze_weight))
+        actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE,
+                                  keep_intermediate=bool(transforms) or keep_intermediate)
+        transform = _chained(transforms)
         stored = [StoredStage(task_file, task, task_module_contract(env), "task")]
         return ModePolicy(actor, keys.TASK_STAGE, list(task.parameters()), stored, batch_transform=transform)
 
@@ -417,6 +429,19 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
     trainable = [p for m in limbs for p in m.output.parameters()]
     transform = make_residual_reward(env, mode.alpha, mode.angular_weight) if residual else None
     return ModePolicy(actor, keys.OUTPUT_STAGE, trainable, _stored_outputs(env, limbs), batch_transform=transform)
+
+
+def _chained(transforms: list[Callable[[TensorDictBase], TensorDictBase]]):
+    """One batch transform applying ``transforms`` in order, or None for none."""
+    if not transforms:
+        return None
+
+    def chained(data: TensorDictBase) -> TensorDictBase:
+        for transform in transforms:
+            data = transform(data)
+        return data
+
+    return chained
 
 
 def _transfer_hidden_layers(stored, network: GaussianMLP) -> list[torch.nn.Parameter]:
