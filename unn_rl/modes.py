@@ -136,13 +136,13 @@ class CommandTracking:
 
 @dataclasses.dataclass
 class FreshTaskModule(CommandTracking):
-    """What a mode that trains a fresh task module sets: tracking, and the commands' bound.
+    """What a mode that trains a fresh task module sets: tracking, the squeeze penalty, the bound.
 
     Attributes:
         command_bound: each command component lies in [-command_bound, command_bound] of the
-            command encoding's range (1: the whole range, 2 m/s and 2 rad/s). A task module that
-            cannot command more than a robot carries out cannot rely on how that robot's
-            saturated joints move. The bound is stored with the module.
+            command encoding's range (1: the whole range, 2 m/s and 2 rad/s), as the authors'
+            code scaled its UNN's action by a per-task magnitude. The bound is stored with the
+            module.
         squeeze_weight: reward per m/s of two effectors' commanded stretch that they do not carry
             out (:mod:`unn_rl.squeeze`); 0 trains without it. Needs a task of two effectors.
         tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.

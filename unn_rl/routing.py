@@ -2,8 +2,8 @@
 that splits the stage's flat output into per-limb keys.
 
 A frozen stage writes ``tanh(loc)`` under ``(stage, "flat")`` (times the network's
-``output_bound``, where it has one below 1; the TanhNormal spans the same range). The trained stage writes its
-TanhNormal parameters under ``(stage, "loc")`` / ``(stage, "scale")``, samples ``(stage,
+``output_bound`` where it has one below 1; the TanhNormal spans the same range). The trained
+stage writes its TanhNormal parameters under ``(stage, "loc")`` / ``(stage, "scale")``, samples ``(stage,
 "sample")`` with its log-probability ``(stage, "sample_log_prob")`` (summed over dimensions, as
 PPO needs), and the router copies slices of the flat vector to the per-limb keys.
 """
