@@ -99,8 +99,20 @@ def test_table_keeps_the_papers_share_when_our_original_scored_nothing():
     assert "| n/a (original 0) | 25% |" in transfer, transfer
 
 
+def test_a_row_without_curves_gets_no_panel():
+    curve = (np.array([1.0, 2.0]), np.array([0.5, 0.7]))
+    trained = {"jobs": [{"panel": report.TRACKING_PANEL, "curve": curve}]}
+    zero_shot = {"jobs": [{"panel": report.DEFAULT_FIGURE, "curve": None}]}
+    panels = report.curve_panels([trained, zero_shot])
+    assert list(panels) == [report.TRACKING_PANEL]
+    assert panels[report.TRACKING_PANEL] == [(trained, [curve])]
+
+
 def test_each_training_reward_gets_its_own_curve_panel():
     assert report._reward_panel({"name": "unn"}) == report.DEFAULT_FIGURE
     assert report._reward_panel({"name": "hcl", "tracking_weight": 0.0}) == report.DEFAULT_FIGURE
     assert report._reward_panel({"name": "hcl", "tracking_weight": 0.5}) == report.TRACKING_PANEL
+    squeezed = {"name": "unn", "tracking_weight": 0.5, "squeeze_weight": 0.2}
+    assert report._reward_panel(squeezed) == report.TRACKING_PANEL + report.SQUEEZE_PANEL
+    assert report._reward_panel({"name": "unn", "squeeze_weight": 0.2}) == report.DEFAULT_FIGURE + report.SQUEEZE_PANEL
     assert report._reward_panel({"name": "recovery_residual"}) == report.REWARD_PANELS["recovery_residual"]

@@ -9,8 +9,9 @@ row whose performance a transfer is compared with), ``eval.json`` (per-episode m
 the jobs of every seed.
 
 Curves are drawn one panel per reward: rows of mode ``recovery_residual`` were trained on Eq. 15,
-not on the task's reward, and rows with a ``mode.tracking_weight`` on the task's reward plus Eq.
-15's tracking; each reward gets a panel of its own.
+not on the task's reward, rows with a ``mode.tracking_weight`` on the task's reward plus Eq.
+15's tracking, rows with a ``mode.squeeze_weight`` on either less the squeeze penalty; each reward
+gets a panel of its own.
 
 Performance is the mean of the row's metric over every evaluation episode of every seed; its 95%
 interval is a two-level bootstrap (seeds resampled, then episodes within each seed), so it holds
@@ -35,6 +36,7 @@ BOOTSTRAP_SAMPLES = 2000
 DEFAULT_FIGURE = "task reward"
 REWARD_PANELS = {"recovery_residual": "Eq. 15 residual reward"}
 TRACKING_PANEL = "task reward + Eq. 15 tracking"
+SQUEEZE_PANEL = " - squeeze penalty"  # appended to the panel of a job trained with it
 
 
 class ReportError(ValueError):
@@ -72,10 +74,11 @@ def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
 
 
 def _reward_panel(mode: dict[str, Any]) -> str:
-    """The reward a job's curve is in: the task's, Eq. 15's, or the task's plus tracking."""
+    """The reward a job's curve is in: the task's, Eq. 15's, or the task's plus tracking, less the squeeze penalty."""
     if mode.get("name") in REWARD_PANELS:
         return REWARD_PANELS[mode["name"]]
-    return TRACKING_PANEL if (mode.get("tracking_weight") or 0) > 0 else DEFAULT_FIGURE
+    panel = TRACKING_PANEL if (mode.get("tracking_weight") or 0) > 0 else DEFAULT_FIGURE
+    return f"{panel}{SQUEEZE_PANEL}" if (mode.get("squeeze_weight") or 0) > 0 else panel
 
 
 def _read_curve(path: str) -> tuple[np.ndarray, np.ndarray] | None:
@@ -148,6 +151,16 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def curve_panels(rows: list[dict[str, Any]]) -> dict[str, list[tuple[dict[str, Any], list]]]:
+    """The rows that have learning curves (a zero-shot row has none), with them, by reward panel."""
+    panels = collections.OrderedDict()
+    for r in rows:
+        curves = [job["curve"] for job in r["jobs"] if job["curve"] is not None and len(job["curve"][0])]
+        if curves:
+            panels.setdefault(r["jobs"][0]["panel"], []).append((r, curves))
+    return panels
+
+
 def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
     """Mean episode return against frames, one line per row, shaded between the seeds' min and max."""
     import matplotlib
@@ -155,15 +168,10 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    panels = collections.OrderedDict()
-    for r in rows:
-        panels.setdefault(r["jobs"][0]["panel"], []).append(r)
+    panels = curve_panels(rows) or {DEFAULT_FIGURE: []}
     fig, axes = plt.subplots(1, len(panels), figsize=(8 * len(panels), 5), dpi=110, squeeze=False)
     for ax, (panel, panel_rows) in zip(axes[0], panels.items()):
-        for r in panel_rows:
-            curves = [job["curve"] for job in r["jobs"] if job["curve"] is not None and len(job["curve"][0])]
-            if not curves:
-                continue
+        for r, curves in panel_rows:
             grid = np.unique(np.concatenate([frames for frames, _ in curves]))
             values = np.stack([np.interp(grid, frames, returns) for frames, returns in curves])
             label = f"{r['row']['case']} ({r['row']['config']}, {r['row']['training']})"
