@@ -23,12 +23,11 @@ import argparse
 import torch
 from torchrl.envs import ExplorationType, set_exploration_type
 
-from unn_rl import keys
 from unn_rl.envs.unn_env import INFO
 from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.recovery import TRACKING, make_residual_reward
-from unn_rl.squeeze import stretch
+from unn_rl.squeeze import effector_motion, stretch
 
 
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000) -> str:
@@ -57,16 +56,14 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         for _ in range(steps):
             td = policy.actor(td)
             stepped, td = env.step_and_maybe_reset(td)
-            commanded = torch.stack([stepped[keys.command(limb.name)][..., :3] for limb in effectors])
-            commanded = commanded * keys.COMMAND_LINEAR_SCALE
-            # Over the step, as Eq. 15 measures it: the effector's displacement by forward kinematics.
-            reached = torch.stack([(limb.chain(stepped["next", *keys.joint_pos(limb.name)])[0]
-                                    - limb.chain(stepped[keys.joint_pos(limb.name)])[0]) / dt for limb in effectors])
+            positions, commanded, reached = (torch.stack(part) for part in
+                                             zip(*(effector_motion(limb, stepped, dt) for limb in effectors)))
             figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
                        "difference (m/s)": (commanded - reached).norm(dim=-1).mean(),
                        "Eq. 15 tracking": tracking(stepped.clone())["next", INFO, TRACKING].mean()}
             if len(effectors) == 2:
-                figures.update(_stretch(effectors, stepped, commanded, reached))
+                figures.update({"commanded stretch (m/s)": stretch(*positions, *commanded).abs().mean(),
+                                "reached stretch (m/s)": stretch(*positions, *reached).abs().mean()})
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
             per_step.append(figures)
     env.close()
@@ -77,13 +74,6 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         means = [torch.stack([row[n] for row in per_step[start:end]]).mean().item() for n in names]
         lines.append(f"| {start}-{end} | " + " | ".join(f"{m:.3f}" for m in means) + " |")
     return "\n".join(lines)
-
-
-def _stretch(effectors, stepped, commanded: torch.Tensor, reached: torch.Tensor) -> dict[str, torch.Tensor]:
-    """Two effectors' stretch (:func:`unn_rl.squeeze.stretch`), commanded and reached, in m/s."""
-    positions = [limb.chain(stepped[keys.joint_pos(limb.name)])[0] for limb in effectors]
-    return {"commanded stretch (m/s)": stretch(*positions, *commanded).abs().mean(),
-            "reached stretch (m/s)": stretch(*positions, *reached).abs().mean()}
 
 
 def main(argv: list[str] | None = None) -> None:

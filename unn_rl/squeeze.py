@@ -38,6 +38,25 @@ def stretch(first: torch.Tensor, second: torch.Tensor, first_velocity: torch.Ten
     return ((first_velocity - second_velocity) * line).sum(-1)
 
 
+def effector_motion(limb, data: TensorDictBase, dt: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """A limb's effector position, commanded linear velocity and reached velocity over one step.
+
+    Args:
+        limb: the env's limb (its kinematic chain gives the effector position).
+        data: a batch holding the limb's ``command`` and its joint positions now and next.
+        dt: the control period (s).
+
+    Returns:
+        Position (m), commanded and reached linear velocity (m/s), each (..., 3); reached is the
+        effector's displacement by forward kinematics over the step, as Eq. 15 measures it.
+    """
+    with torch.no_grad():
+        pos = limb.chain(data[keys.joint_pos(limb.name)])[0]
+        reached = (limb.chain(data["next", *keys.joint_pos(limb.name)])[0] - pos) / dt
+    commanded = data[keys.command(limb.name)][..., :3].to(pos.dtype) * keys.COMMAND_LINEAR_SCALE
+    return pos, commanded, reached
+
+
 def make_squeeze_penalty(env: UNNEnv, weight: float) -> Callable[[TensorDictBase], TensorDictBase]:
     """A batch transform subtracting ``weight * |commanded stretch - reached stretch|`` from the reward.
 
@@ -62,10 +81,7 @@ def make_squeeze_penalty(env: UNNEnv, weight: float) -> Callable[[TensorDictBase
     def penalise(data: TensorDictBase) -> TensorDictBase:
         positions, unrealised = [], []
         for limb in effectors:
-            with torch.no_grad():
-                pos = limb.chain(data[keys.joint_pos(limb.name)])[0]
-                reached = (limb.chain(data["next", *keys.joint_pos(limb.name)])[0] - pos) / dt
-            commanded = data[keys.command(limb.name)][..., :3].to(pos.dtype) * keys.COMMAND_LINEAR_SCALE
+            pos, commanded, reached = effector_motion(limb, data, dt)
             positions.append(pos)
             unrealised.append(commanded - reached)
         squeeze = stretch(*positions, *unrealised).abs().unsqueeze(-1)
