@@ -32,7 +32,8 @@ def task_contract(limbs: Sequence[str], owner: str, task_obs_dim: int, control_r
     )
 
 
-def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.0) -> GaussianMLP:
+def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.0,
+                      command_space: str = "twist") -> GaussianMLP:
     """A fresh task network.
 
     Args:
@@ -41,9 +42,28 @@ def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.
         command_bound: every command component lies in [-command_bound, command_bound] of the
             command encoding's range (:data:`unn_rl.keys.COMMAND_LINEAR_SCALE` m/s and
             :data:`unn_rl.keys.COMMAND_ANGULAR_SCALE` rad/s at 1).
+        command_space: ``"twist"`` (the whole 6-D command) or ``"linear"`` (the linear velocity
+            only, the angular part zero); see :data:`unn_rl.keys.COMMAND_SPACES`.
 
     Returns:
-        The network, its outputs the limbs' commands concatenated.
+        The network, its outputs the limbs' commands (in that space) concatenated.
     """
-    return GaussianMLP((keys.EFFECTOR_STATE_DIM,) * n_limbs + (task_obs_dim,), keys.COMMAND_DIM * n_limbs,
-                       hidden=TASK_HIDDEN, output_bound=command_bound)
+    if command_space not in keys.COMMAND_SPACES:
+        raise ValueError(f"unknown command space {command_space!r}; command spaces are {sorted(keys.COMMAND_SPACES)}")
+    return GaussianMLP((keys.EFFECTOR_STATE_DIM,) * n_limbs + (task_obs_dim,),
+                       keys.COMMAND_SPACES[command_space] * n_limbs, hidden=TASK_HIDDEN, output_bound=command_bound)
+
+
+def command_space_of(network: GaussianMLP, n_limbs: int) -> str:
+    """The command space of a task network, read from its output size (so a stored module keeps it).
+
+    Raises:
+        ValueError: its output size is no command space's size times ``n_limbs``.
+    """
+    for space, size in keys.COMMAND_SPACES.items():
+        if network.out_dim == size * n_limbs:
+            return space
+    raise ValueError(
+        f"a task network of {network.out_dim} outputs fits no command space for {n_limbs} effectors: it needs "
+        + " or ".join(f"{size * n_limbs} ({space})" for space, size in keys.COMMAND_SPACES.items())
+    )

@@ -19,6 +19,10 @@ Encodings shared by every robot and task (they are part of each stage's contract
 * effector command: a twist normalised to [-1, 1]^6; multiply the first three by
   :data:`COMMAND_LINEAR_SCALE` (m/s) and the last three by :data:`COMMAND_ANGULAR_SCALE` (rad/s)
   to get the desired linear and angular effector velocity in the world frame;
+* a task module may command only the linear part (command space ``"linear"``): its network
+  gives 3 values per effector and the angular part of the command is zero, as for the legs,
+  whose output modules learned to place the foot, not to turn it (paper 3.6: the biped's UNN
+  sets target positions);
 * joint action: joint velocities normalised to [-1, 1]; the env multiplies each by its joint's
   ``max_velocity``. The HCL virtual effector's action is the command itself.
 """
@@ -53,6 +57,8 @@ EFFECTOR_STATE_DIM = 9
 COMMAND_DIM = 6
 COMMAND_LINEAR_SCALE = 2.0  # m/s at command 1
 COMMAND_ANGULAR_SCALE = 2.0  # rad/s at command 1
+# What a task module's network gives per effector in each command space; the rest of the command is zero.
+COMMAND_SPACES = {"twist": COMMAND_DIM, "linear": 3}
 EFFECTOR_ENCODING = "pos3-linvel3-rotvec_from_home3-world"
 COMMAND_ENCODING = f"twist6-normalised-linear{COMMAND_LINEAR_SCALE}-angular{COMMAND_ANGULAR_SCALE}-world"
 

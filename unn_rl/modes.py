@@ -143,17 +143,23 @@ class FreshTaskModule(CommandTracking):
             command encoding's range (1: the whole range, 2 m/s and 2 rad/s), as the authors'
             code scaled its UNN's action by a per-task magnitude. The bound is stored with the
             module.
+        command_space: ``"twist"`` (the whole 6-D command) or ``"linear"`` (each effector's linear
+            velocity only, the angular part zero: for limbs whose output modules were trained to
+            place the effector, not to turn it, the legs). Stored with the module.
         squeeze_weight: reward per m/s of two effectors' commanded stretch that they do not carry
             out (:mod:`unn_rl.squeeze`); 0 trains without it. Needs a task of two effectors.
         tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
     """
 
     command_bound: float = 1.0
+    command_space: str = "twist"
     squeeze_weight: float = 0.0
 
     def __post_init__(self):
         super().__post_init__()
         check_field(0 < self.command_bound <= 1, "command_bound", f"must be in (0, 1], got {self.command_bound}")
+        check_field(self.command_space in keys.COMMAND_SPACES, "command_space",
+                    f"must be one of {sorted(keys.COMMAND_SPACES)}, got {self.command_space!r}")
         check_field(self.squeeze_weight >= 0, "squeeze_weight", f"must be >= 0, got {self.squeeze_weight}")
 
 
@@ -164,7 +170,7 @@ class UNNMode(FreshTaskModule):
     Attributes:
         output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
             squares) or a folder holding ``<robot>_output.unnmod``.
-        command_bound, squeeze_weight, tracking_weight, alpha, angular_weight: see
+        command_bound, command_space, squeeze_weight, tracking_weight, alpha, angular_weight: see
             :class:`FreshTaskModule`.
     """
 
@@ -182,7 +188,7 @@ class HCLMode(FreshTaskModule):
 
     Attributes:
         robot: the virtual robot's config, put on every limb of the task.
-        command_bound, squeeze_weight, tracking_weight, alpha, angular_weight: see
+        command_bound, command_space, squeeze_weight, tracking_weight, alpha, angular_weight: see
             :class:`FreshTaskModule`.
     """
 
@@ -397,7 +403,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
-        task = make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound)
+        task = make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound, mode.command_space)
         transforms = []
         if mode.tracking_weight > 0:
             transforms.append(make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,

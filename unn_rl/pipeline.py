@@ -28,7 +28,7 @@ from unn_rl.modules.output_module import (
     make_output_network,
     output_in_keys,
 )
-from unn_rl.modules.task_module import task_in_keys
+from unn_rl.modules.task_module import command_space_of, task_in_keys
 from unn_rl.modules.vanilla import vanilla_in_keys
 from unn_rl.routing import network_stage
 
@@ -106,8 +106,10 @@ def make_unn_pipeline(
 
     if isinstance(task, GaussianMLP):
         task.requires_grad_(trained == keys.TASK_STAGE)
+        per_limb = keys.COMMAND_SPACES[command_space_of(task, len(names))]
         modules += network_stage(task, keys.TASK_STAGE, task_in_keys(names), [keys.command(n) for n in names],
-                                 [keys.COMMAND_DIM] * len(names), trained=trained == keys.TASK_STAGE)
+                                 [per_limb] * len(names), trained=trained == keys.TASK_STAGE,
+                                 pad_to=keys.COMMAND_DIM if per_limb < keys.COMMAND_DIM else None)
     elif trained == keys.TASK_STAGE:
         raise ValueError("the task stage is trained, but the task module given is a fixed module, not a network")
     else:

@@ -5,7 +5,8 @@ A frozen stage writes ``tanh(loc)`` under ``(stage, "flat")`` (times the network
 ``output_bound`` where it has one below 1; the TanhNormal spans the same range). The trained
 stage writes its TanhNormal parameters under ``(stage, "loc")`` / ``(stage, "scale")``, samples ``(stage,
 "sample")`` with its log-probability ``(stage, "sample_log_prob")`` (summed over dimensions, as
-PPO needs), and the router copies slices of the flat vector to the per-limb keys.
+PPO needs), and the router copies slices of the flat vector to the per-limb keys (padded with
+zeros where the network gives fewer values than the key holds: a linear-only task module).
 """
 from __future__ import annotations
 
@@ -21,14 +22,18 @@ from unn_rl.modules.networks import DeterministicHead
 
 
 class Split(torch.nn.Module):
-    """Splits the last dimension into consecutive pieces of the given sizes."""
+    """Splits the last dimension into consecutive pieces of the given sizes, each padded with
+    trailing zeros to ``pad_to`` when given."""
 
-    def __init__(self, sizes: Sequence[int]):
+    def __init__(self, sizes: Sequence[int], pad_to: int | None = None):
         super().__init__()
-        self.sizes = list(sizes)
+        self.sizes, self.pad_to = list(sizes), pad_to
 
     def forward(self, flat: torch.Tensor) -> tuple[torch.Tensor, ...]:
-        return tuple(torch.split(flat, self.sizes, dim=-1))
+        pieces = torch.split(flat, self.sizes, dim=-1)
+        if self.pad_to is None:
+            return pieces
+        return tuple(torch.nn.functional.pad(piece, (0, self.pad_to - piece.shape[-1])) for piece in pieces)
 
 
 def network_stage(
@@ -38,6 +43,7 @@ def network_stage(
     out_keys: Sequence[NestedKey],
     out_sizes: Sequence[int],
     trained: bool,
+    pad_to: int | None = None,
 ) -> list[TensorDictModule | ProbabilisticTensorDictModule]:
     """The modules of one network stage.
 
@@ -49,6 +55,7 @@ def network_stage(
         out_keys: the per-limb keys the flat output is split into.
         out_sizes: the size of each of those.
         trained: sample from a TanhNormal (the trained stage) or output its mode (frozen).
+        pad_to: pad each piece with zeros to this size (None: the pieces as they are).
 
     Returns:
         The stage's modules, in order.
@@ -70,5 +77,5 @@ def network_stage(
         ]
     else:
         head = [TensorDictModule(DeterministicHead(network), in_keys=list(in_keys), out_keys=[flat])]
-    router = TensorDictModule(Split(out_sizes), in_keys=[flat], out_keys=list(out_keys))
+    router = TensorDictModule(Split(out_sizes, pad_to), in_keys=[flat], out_keys=list(out_keys))
     return [*head, router]
