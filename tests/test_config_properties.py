@@ -21,7 +21,7 @@ from unn_rl.experiment import Settings, check_config
 KEYS = ["ppo.lr", "ppo.epochs", "ppo.frames_per_batch", "ppo.minibatch_size", "ppo.gamma", "ppo.clip_epsilon",
         "ppo.total_frames", "env.batch_size", "env.substeps", "env.seed", "eval.episodes", "task.time_limit",
         "task.ik_scale", "mode.linear_gain", "mode.output_prior", "mode.tracking_weight", "mode.command_bound",
-        "torch_threads", "logger.wandb.mode"]
+        "mode.command_space", "torch_threads", "logger.wandb.mode"]
 GROUPS = {"robot": ["kuka", "hcl", "leg_type1", "generic3", "r2d2"], "task": ["reacher", "tennis", "nope"],
           "mode": ["primitive", "ppo", "unn", "hcl", "unn_transfer", "bogus"]}
 VALUES = st.one_of(

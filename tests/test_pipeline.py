@@ -21,7 +21,7 @@ from unn_rl.modules.output_module import (
     make_output_network,
     output_contract,
 )
-from unn_rl.modules.task_module import make_task_network, task_contract, task_in_keys
+from unn_rl.modules.task_module import command_space_of, make_task_network, task_contract, task_in_keys
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline, ppo_keys
@@ -120,6 +120,44 @@ def test_an_output_bound_outside_0_1_or_with_a_prior_is_refused():
             make_task_network(1, 7, command_bound=bound)
     with pytest.raises(ValueError, match="takes no output_bound"):
         GaussianMLP((6,), 5, prior="dls", output_bound=0.5)
+
+
+@pytest.mark.parametrize("trained", [None, "task"])
+def test_a_linear_task_module_commands_no_rotation_trained_frozen_and_stored(trained, tmp_path):
+    env = make_env(ARM_SETS["two_different"])
+    limbs = [make_limb_modules(limb) for limb in env.limbs]
+    network = make_task_network(2, env.task.task_obs_dim, command_space="linear")
+    assert network.out_dim == 6
+    with torch.no_grad():  # commands far from zero, so a dropped or misplaced piece would show
+        network.mlp[-1].bias.copy_(torch.tensor([0.5, -0.4, 0.3, -0.2, 0.6, 0.1]))
+    policy = make_unn_pipeline(limbs, network, trained=trained, keep_intermediate=True)
+    td = env.reset()
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        out = policy(td.clone())
+    with torch.no_grad():
+        loc = network.loc(*(out.get(key) for key in task_in_keys(["left", "right"])))
+    for i, limb in enumerate(["left", "right"]):
+        command = out[limb, "command"]
+        assert command.shape == (BATCH, 6)
+        assert torch.equal(command[:, 3:], torch.zeros(BATCH, 3))
+        torch.testing.assert_close(command[:, :3], torch.tanh(loc[:, 3 * i:3 * i + 3]))
+    if trained:
+        assert out[keys.sample(keys.TASK_STAGE)].shape == (BATCH, 6)
+    contract = task_contract(["left", "right"], "reacher", env.task.task_obs_dim, env.control_rate)
+    loaded = load_module(save_module(tmp_path / "linear", network, contract, owner_kind="task"), contract)
+    assert command_space_of(loaded, 2) == "linear"
+    reloaded = make_unn_pipeline(limbs, loaded, trained=None, keep_intermediate=True)(td.clone())
+    torch.testing.assert_close(reloaded["right", "command"], out["right", "command"])
+    env.close()
+
+
+def test_a_task_network_that_fits_no_command_space_is_refused(kuka_env):
+    with pytest.raises(ValueError, match="unknown command space 'angular'"):
+        make_task_network(1, 7, command_space="angular")
+    limbs = [make_limb_modules(limb) for limb in kuka_env.limbs]
+    odd = GaussianMLP((9, 7), 5)
+    with pytest.raises(ValueError, match=r"5 outputs fits no command space for 1 effectors: it needs 6 \(twist\) or 3"):
+        make_unn_pipeline(limbs, odd, trained="task")
 
 
 def test_learned_and_identity_output_module_contracts(kuka_env):
