@@ -13,10 +13,12 @@ def test_a_free_hcl_effector_carries_out_its_commands():
     table = command_tracking(["task=tennis", "mode=hcl", "env.nthread=1"], steps=30, batch=4, windows=[0, 10])
     header, _, *rows = table.splitlines()
     names = [cell.strip() for cell in header.strip("|").split("|")]
-    assert names[:5] == ["steps", "command (m/s)", "reached (m/s)", "difference (m/s)", "Eq. 15 tracking"]
-    assert "diverged" in names[5:]  # the env's info terms follow
+    assert names[:8] == ["steps", "command (m/s)", "reached (m/s)", "difference (m/s)", "angular command (rad/s)",
+                         "angular reached (rad/s)", "angular difference (rad/s)", "Eq. 15 tracking"]
+    assert "diverged" in names[8:]  # the env's info terms follow
     assert [row.split("|")[1].strip() for row in rows] == ["0-10", "10-30"]
     for row in rows:
-        command, reached, difference, tracking = (float(c) for c in row.split("|")[2:6])
+        command, reached, difference, turn, turned, turn_difference, tracking = (float(c) for c in row.split("|")[2:9])
         # An untrained network's commands, on a paddle that meets nothing but the ball.
         assert command > 0.01 and difference < 0.25 * command and tracking > 0.9, row
+        assert turn > 0.01 and turn_difference < 0.5 * turn, row  # a turn not carried out would differ by about all of it

@@ -6,7 +6,9 @@ This runs a run's policy, as ``train.py`` would build it from the same overrides
 with ``mode.task_module=...`` runs a stored task module zero-shot), for ``--steps`` steps of a
 batch of test episodes at the mode, and prints one Markdown row per window of steps: the mean
 commanded linear effector speed, the speed the effector reached at the next step, the norm of
-their difference, Eq. 15's tracking value (:mod:`unn_rl.recovery`, with the defaults of
+their difference, the same three for the angular speed (a limb with fewer than six joints cannot
+turn its effector as every twist asks; a task module that learned on such a limb was never
+held to its angular commands), Eq. 15's tracking value (:mod:`unn_rl.recovery`, with the defaults of
 :class:`~unn_rl.modes.CommandTracking`), for a task of two effectors their relative speed along
 the line between them, commanded and reached (the *stretch*: holding one object, a commanded
 stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics.
@@ -23,11 +25,25 @@ import argparse
 import torch
 from torchrl.envs import ExplorationType, set_exploration_type
 
+from unn_rl import keys
 from unn_rl.envs.unn_env import INFO
 from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
+from unn_rl.modules.rotations import matrix_to_rotvec
 from unn_rl.recovery import TRACKING, make_residual_reward
 from unn_rl.squeeze import effector_motion, stretch
+
+
+def effector_turn(limb, data, dt: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """A limb's commanded and reached angular effector velocity over one step (rad/s, (..., 3)).
+
+    Reached is the rotation from the effector's orientation now to the next one, by forward
+    kinematics, as Eq. 15 measures it, divided by ``dt``.
+    """
+    rot = limb.chain(data[keys.joint_pos(limb.name)])[1]
+    next_rot = limb.chain(data["next", *keys.joint_pos(limb.name)])[1]
+    reached = matrix_to_rotvec(next_rot @ rot.transpose(-1, -2)) / dt
+    return data[keys.command(limb.name)][..., 3:].to(rot.dtype) * keys.COMMAND_ANGULAR_SCALE, reached
 
 
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000) -> str:
@@ -59,8 +75,13 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
             positions, commanded, reached = (torch.stack(part) for part in
                                              zip(*(effector_motion(limb, stepped, dt) for limb in effectors)))
             figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
-                       "difference (m/s)": (commanded - reached).norm(dim=-1).mean(),
-                       "Eq. 15 tracking": tracking(stepped.clone())["next", INFO, TRACKING].mean()}
+                       "difference (m/s)": (commanded - reached).norm(dim=-1).mean()}
+            turn_commanded, turn_reached = (torch.stack(part) for part in
+                                            zip(*(effector_turn(limb, stepped, dt) for limb in effectors)))
+            figures.update({"angular command (rad/s)": turn_commanded.norm(dim=-1).mean(),
+                            "angular reached (rad/s)": turn_reached.norm(dim=-1).mean(),
+                            "angular difference (rad/s)": (turn_commanded - turn_reached).norm(dim=-1).mean(),
+                            "Eq. 15 tracking": tracking(stepped.clone())["next", INFO, TRACKING].mean()})
             if len(effectors) == 2:
                 figures.update({"commanded stretch (m/s)": stretch(*positions, *commanded).abs().mean(),
                                 "reached stretch (m/s)": stretch(*positions, *reached).abs().mean()})
