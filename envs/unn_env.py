@@ -108,6 +108,11 @@ class UNNEnv(EnvBase):
         self.done_spec = Composite({keys.DONE: flag, keys.TERMINATED: flag.clone(), keys.TRUNCATED: flag.clone()}, shape=n)
 
     @property
+    def effectors(self) -> list[Limb]:
+        """The limbs that carry an effector: every limb but a mobile base."""
+        return [limb for limb in self.limbs if not limb.is_base]
+
+    @property
     def policy_observation_keys(self) -> list:
         """The observation keys a policy reads: every observation but the ``info`` reports."""
         return [k for k in self.observation_spec.keys(True, True) if not (isinstance(k, tuple) and k[0] == INFO)]

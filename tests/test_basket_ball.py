@@ -183,6 +183,7 @@ def test_hands_report_in_the_chassis_frame():
 def test_the_base_is_a_limb_with_a_fixed_analytic_module(tmp_path):
     env = _env("kuka", "kuka")
     limbs = [make_limb_modules(limb) for limb in env.limbs]
+    assert [limb.name for limb in env.effectors] == ["left", "right"] and env.limbs[2].name == "base"
     assert isinstance(limbs[2].output, TensorDictModule) and not isinstance(limbs[2].output, GaussianMLP)
     # Fine-tuning trains the arms' output modules; the base's runs as it is.
     actor = make_unn_pipeline(limbs, make_task_network(3, env.task.task_obs_dim), trained=keys.OUTPUT_STAGE)

@@ -64,7 +64,7 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
     policy = make_mode_policy(settings.mode, env, settings.ppo.frames_per_batch, keep_intermediate=True)
     defaults = CommandTracking()
     tracking = make_residual_reward(env, defaults.alpha, defaults.angular_weight, weight=1.0)
-    effectors = [limb for limb in env.limbs if not limb.is_base]
+    effectors = env.effectors
     dt = 1.0 / env.control_rate
     per_step = []
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):

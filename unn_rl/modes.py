@@ -398,7 +398,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                           zero_shot=isinstance(mode, PPOTransferMode))
 
     if isinstance(mode, (UNNMode, HCLMode)):
-        if isinstance(mode, HCLMode) != all(limb.is_virtual for limb in env.limbs if not limb.is_base):
+        if isinstance(mode, HCLMode) != all(limb.is_virtual for limb in env.effectors):
             raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")

@@ -41,7 +41,7 @@ def make_residual_reward(
     """
     dt = 1.0 / env.control_rate
     # A mobile base has no effector to track.
-    chains = {limb.name: limb.chain for limb in env.limbs if not limb.is_base}
+    chains = {limb.name: limb.chain for limb in env.effectors}
 
     def residual(data: TensorDictBase) -> TensorDictBase:
         distances = []

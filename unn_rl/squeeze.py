@@ -72,7 +72,7 @@ def make_squeeze_penalty(env: UNNEnv, weight: float) -> Callable[[TensorDictBase
     Raises:
         ValueError: the env does not have two effectors.
     """
-    effectors = [limb for limb in env.limbs if not limb.is_base]
+    effectors = env.effectors
     if len(effectors) != 2:
         raise ValueError(f"the squeeze penalty needs two effectors, the task has {[limb.name for limb in effectors]}; "
                          "set mode.squeeze_weight=0")
