@@ -89,7 +89,8 @@ def main(cfg: DictConfig) -> None:
         return
     if cfg.reevaluate and not finished:
         raise SystemExit(f"error: reevaluate=true: {cfg.run_dir} has not finished; run it without reevaluate first")
-    started, clock = _now(), time.perf_counter()
+    # The code the run starts with: the tree may move on (a pull, another session's commit) while it runs.
+    started, clock, commit = _now(), time.perf_counter(), _commit()
     try:
         settings = check_config(cfg)
         torch.set_num_threads(settings.run.torch_threads)
@@ -143,7 +144,7 @@ def main(cfg: DictConfig) -> None:
                            owner_kind=stage.owner_kind, training_config={**config, "frames": result["frames"]},
                            evaluation=figures)
         log.info("stored %s", path)
-    info = {"commit": _commit(), "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]], "started": started,
+    info = {"commit": commit, "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]], "started": started,
             "finished": _now(), "wall_s": round(time.perf_counter() - clock, 1), "frames": result["frames"]}
     if cfg.reevaluate:  # the training's record stays; the new evaluation is noted beside it
         info = {**previous, "reevaluated": info}
