@@ -22,3 +22,18 @@ def test_a_free_hcl_effector_carries_out_its_commands():
         # An untrained network's commands, on a paddle that meets nothing but the ball.
         assert command > 0.01 and difference < 0.25 * command and tracking > 0.9, row
         assert turn > 0.01 and turn_difference < 0.5 * turn, row  # a turn not carried out would differ by about all of it
+
+
+def test_per_limb_columns_give_each_effectors_own_figures():
+    torch.manual_seed(0)
+    table = command_tracking(["task=dual_arm_raise_plank", "mode=hcl", "env.nthread=1"], steps=10, batch=2,
+                             windows=[0], per_limb=True)
+    header, _, row = table.splitlines()
+    names = [cell.strip() for cell in header.strip("|").split("|")]
+    values = dict(zip(names[1:], (float(cell) for cell in row.strip("|").split("|")[1:])))
+    speeds = names[1:7]
+    assert names[names.index("diverged") + 2:] == [f"{limb}: {n}" for limb in ("left", "right") for n in speeds]
+    # Both effectors equally many: the mean over both is the mean of their own figures (to the rounding).
+    for name in ("command (m/s)", "angular command (rad/s)"):
+        left, right = values[f"left: {name}"], values[f"right: {name}"]
+        assert left != right and abs((left + right) / 2 - values[name]) <= 0.0011, (name, left, right)

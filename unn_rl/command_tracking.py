@@ -11,7 +11,8 @@ turn its effector as every twist asks; a task module that learned on such a limb
 held to its angular commands), Eq. 15's tracking value (:mod:`unn_rl.recovery`, with the defaults of
 :class:`~unn_rl.modes.CommandTracking`), for a task of two effectors their relative speed along
 the line between them, commanded and reached (the *stretch*: holding one object, a commanded
-stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics.
+stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics;
+with ``--per-limb``, the six speed figures of each effector alone after them.
 
 Usage::
 
@@ -46,7 +47,23 @@ def effector_turn(limb, data, dt: float) -> tuple[torch.Tensor, torch.Tensor]:
     return data[keys.command(limb.name)][..., 3:].to(rot.dtype) * keys.COMMAND_ANGULAR_SCALE, reached
 
 
-def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000) -> str:
+def _motion_figures(effectors, stepped, dt: float, prefix: str = ""):
+    """Positions, commanded and reached linear velocities (stacked over ``effectors``) and the
+    linear and angular speed figures of one step, averaged over those effectors."""
+    positions, commanded, reached = (torch.stack(part) for part in
+                                     zip(*(effector_motion(limb, stepped, dt) for limb in effectors)))
+    turn_commanded, turn_reached = (torch.stack(part) for part in
+                                    zip(*(effector_turn(limb, stepped, dt) for limb in effectors)))
+    figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
+               "difference (m/s)": (commanded - reached).norm(dim=-1).mean(),
+               "angular command (rad/s)": turn_commanded.norm(dim=-1).mean(),
+               "angular reached (rad/s)": turn_reached.norm(dim=-1).mean(),
+               "angular difference (rad/s)": (turn_commanded - turn_reached).norm(dim=-1).mean()}
+    return positions, commanded, reached, {prefix + name: value for name, value in figures.items()}
+
+
+def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000,
+                     per_limb: bool = False) -> str:
     """The Markdown table described in the module docstring.
 
     Args:
@@ -55,6 +72,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         batch: simulations.
         windows: first step of each window; the last window runs to ``steps``.
         seed: the env's seed (``eval.seed``'s default: the test episodes).
+        per_limb: also give the six speed figures of each effector alone (columns ``"<limb>: ..."``,
+            after the task's terms).
 
     Returns:
         The table, one row per window.
@@ -72,20 +91,14 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         for _ in range(steps):
             td = policy.actor(td)
             stepped, td = env.step_and_maybe_reset(td)
-            positions, commanded, reached = (torch.stack(part) for part in
-                                             zip(*(effector_motion(limb, stepped, dt) for limb in effectors)))
-            figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
-                       "difference (m/s)": (commanded - reached).norm(dim=-1).mean()}
-            turn_commanded, turn_reached = (torch.stack(part) for part in
-                                            zip(*(effector_turn(limb, stepped, dt) for limb in effectors)))
-            figures.update({"angular command (rad/s)": turn_commanded.norm(dim=-1).mean(),
-                            "angular reached (rad/s)": turn_reached.norm(dim=-1).mean(),
-                            "angular difference (rad/s)": (turn_commanded - turn_reached).norm(dim=-1).mean(),
-                            "Eq. 15 tracking": tracking(stepped.clone())["next", INFO, TRACKING].mean()})
+            positions, commanded, reached, figures = _motion_figures(effectors, stepped, dt)
+            figures["Eq. 15 tracking"] = tracking(stepped.clone())["next", INFO, TRACKING].mean()
             if len(effectors) == 2:
                 figures.update({"commanded stretch (m/s)": stretch(*positions, *commanded).abs().mean(),
                                 "reached stretch (m/s)": stretch(*positions, *reached).abs().mean()})
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
+            for limb in effectors if per_limb else ():
+                figures.update(_motion_figures([limb], stepped, dt, prefix=f"{limb.name}: ")[3])
             per_step.append(figures)
     env.close()
     names = list(per_step[0])
@@ -103,10 +116,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--steps", type=int, default=500)
     parser.add_argument("--batch", type=int, default=20)
     parser.add_argument("--windows", default="0,50,150,300", help="first step of each window")
+    parser.add_argument("--per-limb", action="store_true", help="also each effector's speed figures alone")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     windows = [int(w) for w in args.windows.split(",")]
-    print(command_tracking(args.overrides, args.steps, args.batch, windows))
+    print(command_tracking(args.overrides, args.steps, args.batch, windows, per_limb=args.per_limb))
 
 
 if __name__ == "__main__":
