@@ -47,19 +47,20 @@ def effector_turn(limb, data, dt: float) -> tuple[torch.Tensor, torch.Tensor]:
     return data[keys.command(limb.name)][..., 3:].to(rot.dtype) * keys.COMMAND_ANGULAR_SCALE, reached
 
 
-def _motion_figures(effectors, stepped, dt: float, prefix: str = ""):
-    """Positions, commanded and reached linear velocities (stacked over ``effectors``) and the
-    linear and angular speed figures of one step, averaged over those effectors."""
-    positions, commanded, reached = (torch.stack(part) for part in
-                                     zip(*(effector_motion(limb, stepped, dt) for limb in effectors)))
-    turn_commanded, turn_reached = (torch.stack(part) for part in
-                                    zip(*(effector_turn(limb, stepped, dt) for limb in effectors)))
+def _limb_motion(limb, data, dt: float) -> tuple[torch.Tensor, ...]:
+    """A limb's position, commanded and reached linear velocity, commanded and reached angular velocity."""
+    return (*effector_motion(limb, data, dt), *effector_turn(limb, data, dt))
+
+
+def _speed_figures(motions: list[tuple[torch.Tensor, ...]], prefix: str = "") -> dict[str, torch.Tensor]:
+    """The linear and angular speed figures of one step, averaged over the given limbs' motions."""
+    _, commanded, reached, turn_commanded, turn_reached = (torch.stack(part) for part in zip(*motions))
     figures = {"command (m/s)": commanded.norm(dim=-1).mean(), "reached (m/s)": reached.norm(dim=-1).mean(),
                "difference (m/s)": (commanded - reached).norm(dim=-1).mean(),
                "angular command (rad/s)": turn_commanded.norm(dim=-1).mean(),
                "angular reached (rad/s)": turn_reached.norm(dim=-1).mean(),
                "angular difference (rad/s)": (turn_commanded - turn_reached).norm(dim=-1).mean()}
-    return positions, commanded, reached, {prefix + name: value for name, value in figures.items()}
+    return {prefix + name: value for name, value in figures.items()}
 
 
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000,
@@ -91,14 +92,17 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         for _ in range(steps):
             td = policy.actor(td)
             stepped, td = env.step_and_maybe_reset(td)
-            positions, commanded, reached, figures = _motion_figures(effectors, stepped, dt)
+            motions = [_limb_motion(limb, stepped, dt) for limb in effectors]  # once a step, for every column
+            figures = _speed_figures(motions)
             figures["Eq. 15 tracking"] = tracking(stepped.clone())["next", INFO, TRACKING].mean()
             if len(effectors) == 2:
-                figures.update({"commanded stretch (m/s)": stretch(*positions, *commanded).abs().mean(),
-                                "reached stretch (m/s)": stretch(*positions, *reached).abs().mean()})
+                (first, first_commanded, first_reached, *_), (second, second_commanded, second_reached, *_) = motions
+                figures.update({
+                    "commanded stretch (m/s)": stretch(first, second, first_commanded, second_commanded).abs().mean(),
+                    "reached stretch (m/s)": stretch(first, second, first_reached, second_reached).abs().mean()})
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
-            for limb in effectors if per_limb else ():
-                figures.update(_motion_figures([limb], stepped, dt, prefix=f"{limb.name}: ")[3])
+            for limb, motion in zip(effectors, motions) if per_limb else ():
+                figures.update(_speed_figures([motion], prefix=f"{limb.name}: "))
             per_step.append(figures)
     env.close()
     names = list(per_step[0])
