@@ -156,6 +156,22 @@ def test_the_episode_ends_when_the_base_strays_beyond_base_reach():
     env.close()
 
 
+def test_hands_home_pays_for_palms_at_their_ready_points():
+    """1 while both virtual hands hold their ready points; it falls as one is driven off, by the
+    length scale's Gaussian of its distance averaged over the two hands."""
+    env = _env("hcl_mounted", "hcl_mounted", batch_size=2, catch_point=(1.5, 0.0, 1.1), home_scale=0.2)
+    drive = env.action_spec.zero()
+    drive["left", keys.ACTION][0, 1] = 0.5  # simulation 0's left hand moves sideways, 1 holds still
+    rollout = env.rollout(20, policy=lambda td: td.update(drive), break_when_any_done=False)
+    home = rollout["next", INFO, "hands_home"][..., 0]
+    torch.testing.assert_close(home[1], torch.ones(20), atol=1e-4, rtol=0)
+    assert (home[0].diff() < 0).all() and home[0, -1] < 0.9
+    left = make_limb_modules(env.limbs[0]).input(rollout["next"][:, -1].clone())
+    off = (left[keys.effector_state("left")][0, :3].double() - torch.from_numpy(env.task.ready["left"])).norm()
+    torch.testing.assert_close(home[0, -1].double(), (1 + torch.exp(-((off / 0.2) ** 2))) / 2, atol=1e-3, rtol=0)
+    env.close()
+
+
 def test_the_ball_drops_without_a_catch():
     env = _env("kuka", "kuka", batch_size=8, time_limit=150, catch_point=(1.5, 0.0, 1.1))  # out of the palms' way
     still = env.action_spec.zero()

@@ -5,9 +5,10 @@ name: basket_ball
 time_limit: 500               # policy steps (10 s at 50 Hz)
 # Eq. 14, alpha + exp(-|v_ball|), per step while the ball is above drop_height, and a bounded
 # version of the authors' code's ball-to-body nearness term (approach: 0 gives Eq. 14 alone).
-reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.5, intercept: 0.0}   # alpha, 1, approach, intercept
+reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.5, intercept: 0.0, hands_home: 0.0}   # alpha, 1, approach, intercept, hands_home
 approach_scale: 0.3           # m, length scale of the approach term
 intercept_scale: 0.5          # m, length scale of the intercept term
+home_scale: 0.2               # m, length scale of the hands_home term (palms near their ready points)
 base: mobile_base
 ball_radius: 0.12             # m
 ball_mass: 0.3                # kg

@@ -38,7 +38,12 @@ weight in config (0 gives Eq. 14 alone). It only acts in the last moments of a t
 catch, and tells a policy where the ball must come down. A fourth, ``intercept`` =
 ``exp(-(m / intercept_scale)^2)``, with ``m`` the distance from the seat to where the ball will
 come down through the seat's height (:meth:`BasketBall.landing`), acts all through a throw; its
-weight is 0 by default and 1 in the Table 5 experiment, in place of ``approach``.
+weight is 0 by default and 1 in the Table 5 experiment, in place of ``approach``. A fifth,
+``hands_home`` = the mean over the hands of ``exp(-(h / home_scale)^2)``, with ``h`` a palm's
+distance from its ``ready`` point, pays for hands that stay where they started: a task module
+that drives the base and holds the hands there catches every throw (the hand-written catcher), and
+a hand that keeps moving after a catch carries the ball with it until it strays beyond
+``hand_reach`` (weight 0 by default).
 The episode terminates when the ball falls below ``drop_height`` (that step earns nothing), when
 the base strays beyond ``base_reach`` of its start (if set), and when a hand is farther than
 ``hand_reach`` from its mount: no arm can be, and a virtual hand must
@@ -108,8 +113,8 @@ class BasketBall(Task):
 
     Args:
         robots: ``{"left": config, "right": config}``, arms or mounted HCL virtual hands.
-        reward_weights: weights of ``alive`` (the paper's alpha), ``ball_still``, ``approach`` and
-            ``intercept``.
+        reward_weights: weights of ``alive`` (the paper's alpha), ``ball_still``, ``approach``,
+            ``intercept`` and ``hands_home``.
         time_limit: episode length in policy steps.
         base: the mobile base's robot config name; it needs mounts ``left_mount`` and ``right_mount``.
         ball_radius: m.
@@ -126,6 +131,7 @@ class BasketBall(Task):
             so the palm, not the link, meets the ball.
         approach_scale: length scale of the ``approach`` term (m).
         intercept_scale: length scale of the ``intercept`` term (m).
+        home_scale: length scale of the ``hands_home`` term (m).
         catch_rule: ``"all"``: the ball sticks once both palms touch it; ``"each"``: once one does.
         hand_reach: the episode ends when a palm is farther than this from its mount (m).
         base_reach: the episode ends when the base is farther than this from where it started,
@@ -138,7 +144,7 @@ class BasketBall(Task):
     limb_kinds = {"left": ("arm", "virtual"), "right": ("arm", "virtual"), BASE: ("mobile_base",)}
     default_limbs = HANDS
     task_obs_dim = 6
-    reward_term_names = ("alive", "ball_still", "approach", "intercept")
+    reward_term_names = ("alive", "ball_still", "approach", "intercept", "hands_home")
     metric_names = ("kept",)
     camera_body = f"{BASE}/chassis"
 
@@ -164,6 +170,7 @@ class BasketBall(Task):
         intercept_scale: float = 0.5,
         base_reach: float | None = None,
         ball_frame: str = "world",
+        home_scale: float = 0.2,
     ):
         hands = {}
         for limb, config in robots.items():
@@ -174,11 +181,13 @@ class BasketBall(Task):
             hands[limb] = config.with_tool(PALM, tuple(float(x) for x in hand_size))
         weights = reward_weights or {"alive": 0.1, "ball_still": 1.0, "approach": 0.5, "intercept": 0.0}
         super().__init__({**hands, BASE: load_robot_config(base)}, weights, time_limit)
-        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or approach_scale <= 0 or intercept_scale <= 0:
-            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0, approach_scale > 0, "
-                             f"intercept_scale > 0; got {ball_radius}, {ball_mass}, {throw_spread}, {approach_scale}, "
-                             f"{intercept_scale}")
+        scales = {"approach_scale": approach_scale, "intercept_scale": intercept_scale, "home_scale": home_scale}
+        if ball_radius <= 0 or ball_mass <= 0 or throw_spread < 0 or min(scales.values()) <= 0:
+            raise ValueError(f"need ball_radius > 0, ball_mass > 0, throw_spread >= 0 and every length scale > 0; got "
+                             f"ball_radius={ball_radius}, ball_mass={ball_mass}, throw_spread={throw_spread}, "
+                             + ", ".join(f"{name}={value}" for name, value in scales.items()))
         self.approach_scale, self.intercept_scale = float(approach_scale), float(intercept_scale)
+        self.home_scale = float(home_scale)
         self.catch_rule, self.hand_reach = catch_rule, float(hand_reach)
         if base_reach is not None and base_reach <= 0:
             raise ValueError(f"base_reach must be > 0 or None, got {base_reach}")
@@ -238,6 +247,7 @@ class BasketBall(Task):
         self.grasp.bind(model, batch_size)
         self._poses = [EffectorPose(limb) for limb in limbs]
         self._mounts = [torch.from_numpy(self._mount_position(limb)) for limb in HANDS]
+        self._ready = [torch.from_numpy(self.ready[limb]) for limb in HANDS]
         # The base and the virtual hands (attached at their ready points) start at home.
         self._start_qpos = [limb_start_pose(model, limb, pose.chain, self.ready.get(limb.name), orientation_weight=1.0)
                             for limb, pose in zip(limbs, self._poses)]
@@ -298,9 +308,12 @@ class BasketBall(Task):
         seat = self.seat(physics)
         distance = (ball - seat).norm(dim=-1)
         miss = (ballistic_landing(ball, velocity, seat[:, 2], self.gravity) - seat).norm(dim=-1)
+        home = torch.stack([torch.exp(-(((pose(physics)[0] - ready).norm(dim=-1) / self.home_scale) ** 2))
+                            for pose, ready in zip(self._poses, self._ready)]).mean(dim=0)
         return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1)),
                 "approach": up * torch.exp(-((distance / self.approach_scale) ** 2)),
-                "intercept": up * torch.exp(-((miss / self.intercept_scale) ** 2))}
+                "intercept": up * torch.exp(-((miss / self.intercept_scale) ** 2)),
+                "hands_home": up * home}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
