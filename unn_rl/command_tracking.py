@@ -32,24 +32,25 @@ from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.modules.rotations import matrix_to_rotvec
 from unn_rl.recovery import TRACKING, make_residual_reward
-from unn_rl.squeeze import effector_motion, stretch
+from unn_rl.squeeze import effector_motion, effector_poses, stretch
 
 
-def effector_turn(limb, data, dt: float) -> tuple[torch.Tensor, torch.Tensor]:
+def effector_turn(limb, data, dt: float, poses) -> tuple[torch.Tensor, torch.Tensor]:
     """A limb's commanded and reached angular effector velocity over one step (rad/s, (..., 3)).
 
     Reached is the rotation from the effector's orientation now to the next one, by forward
-    kinematics, as Eq. 15 measures it, divided by ``dt``.
+    kinematics (``poses``, the limb's :func:`~unn_rl.squeeze.effector_poses` of ``data``), as
+    Eq. 15 measures it, divided by ``dt``.
     """
-    rot = limb.chain(data[keys.joint_pos(limb.name)])[1]
-    next_rot = limb.chain(data["next", *keys.joint_pos(limb.name)])[1]
+    (_, rot), (_, next_rot) = poses
     reached = matrix_to_rotvec(next_rot @ rot.transpose(-1, -2)) / dt
     return data[keys.command(limb.name)][..., 3:].to(rot.dtype) * keys.COMMAND_ANGULAR_SCALE, reached
 
 
 def _limb_motion(limb, data, dt: float) -> tuple[torch.Tensor, ...]:
     """A limb's position, commanded and reached linear velocity, commanded and reached angular velocity."""
-    return (*effector_motion(limb, data, dt), *effector_turn(limb, data, dt))
+    poses = effector_poses(limb, data)  # one forward-kinematics pair for the linear and angular figures
+    return (*effector_motion(limb, data, dt, poses), *effector_turn(limb, data, dt, poses))
 
 
 def _speed_figures(motions: list[tuple[torch.Tensor, ...]], prefix: str = "") -> dict[str, torch.Tensor]:

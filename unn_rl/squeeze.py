@@ -38,23 +38,38 @@ def stretch(first: torch.Tensor, second: torch.Tensor, first_velocity: torch.Ten
     return ((first_velocity - second_velocity) * line).sum(-1)
 
 
-def effector_motion(limb, data: TensorDictBase, dt: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+def effector_poses(limb, data: TensorDictBase) -> tuple[tuple[torch.Tensor, torch.Tensor], ...]:
+    """A limb's effector pose now and at the next step, by forward kinematics.
+
+    Args:
+        limb: the env's limb (its kinematic chain gives the effector pose).
+        data: a batch holding the limb's joint positions now and next.
+
+    Returns:
+        ``((position, rotation), (next position, next rotation))``, (..., 3) and (..., 3, 3).
+    """
+    with torch.no_grad():
+        return limb.chain(data[keys.joint_pos(limb.name)]), limb.chain(data["next", *keys.joint_pos(limb.name)])
+
+
+def effector_motion(limb, data: TensorDictBase, dt: float,
+                    poses: tuple[tuple[torch.Tensor, torch.Tensor], ...] | None = None,
+                    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """A limb's effector position, commanded linear velocity and reached velocity over one step.
 
     Args:
         limb: the env's limb (its kinematic chain gives the effector position).
         data: a batch holding the limb's ``command`` and its joint positions now and next.
         dt: the control period (s).
+        poses: the limb's :func:`effector_poses` of ``data``, where the caller has them already.
 
     Returns:
         Position (m), commanded and reached linear velocity (m/s), each (..., 3); reached is the
         effector's displacement by forward kinematics over the step, as Eq. 15 measures it.
     """
-    with torch.no_grad():
-        pos = limb.chain(data[keys.joint_pos(limb.name)])[0]
-        reached = (limb.chain(data["next", *keys.joint_pos(limb.name)])[0] - pos) / dt
+    (pos, _), (next_pos, _) = poses or effector_poses(limb, data)
     commanded = data[keys.command(limb.name)][..., :3].to(pos.dtype) * keys.COMMAND_LINEAR_SCALE
-    return pos, commanded, reached
+    return pos, commanded, (next_pos - pos) / dt
 
 
 def make_squeeze_penalty(env: UNNEnv, weight: float) -> Callable[[TensorDictBase], TensorDictBase]:
