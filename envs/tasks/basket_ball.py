@@ -43,7 +43,8 @@ weight is 0 by default and 1 in the Table 5 experiment, in place of ``approach``
 distance from its ``ready`` point, pays for hands that stay where they started: a task module
 that drives the base and holds the hands there catches every throw (the hand-written catcher), and
 a hand that keeps moving after a catch carries the ball with it until it strays beyond
-``hand_reach`` (weight 0 by default).
+``hand_reach`` (weight 0 by default; it did not lift the learned HCL's figures,
+``results/basket_ball/README.md``).
 The episode terminates when the ball falls below ``drop_height`` (that step earns nothing), when
 the base strays beyond ``base_reach`` of its start (if set), and when a hand is farther than
 ``hand_reach`` from its mount: no arm can be, and a virtual hand must
@@ -309,7 +310,7 @@ class BasketBall(Task):
         distance = (ball - seat).norm(dim=-1)
         miss = (ballistic_landing(ball, velocity, seat[:, 2], self.gravity) - seat).norm(dim=-1)
         home = torch.stack([torch.exp(-(((pose(physics)[0] - ready).norm(dim=-1) / self.home_scale) ** 2))
-                            for pose, ready in zip(self._poses, self._ready)]).mean(dim=0)
+                            for pose, ready in zip(self._poses[: len(HANDS)], self._ready)]).mean(dim=0)
         return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1)),
                 "approach": up * torch.exp(-((distance / self.approach_scale) ** 2)),
                 "intercept": up * torch.exp(-((miss / self.intercept_scale) ** 2)),
