@@ -31,15 +31,15 @@ from unn_rl.envs.unn_env import INFO
 from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.modules.rotations import matrix_to_rotvec
-from unn_rl.recovery import TRACKING, make_residual_reward
-from unn_rl.squeeze import effector_motion, effector_poses, stretch
+from unn_rl.recovery import TRACKING, effector_poses, make_residual_reward
+from unn_rl.squeeze import effector_motion, stretch
 
 
 def effector_turn(limb, data, dt: float, poses) -> tuple[torch.Tensor, torch.Tensor]:
     """A limb's commanded and reached angular effector velocity over one step (rad/s, (..., 3)).
 
     Reached is the rotation from the effector's orientation now to the next one, by forward
-    kinematics (``poses``, the limb's :func:`~unn_rl.squeeze.effector_poses` of ``data``), as
+    kinematics (``poses``, the limb's :func:`~unn_rl.recovery.effector_poses` of ``data``), as
     Eq. 15 measures it, divided by ``dt``.
     """
     (_, rot), (_, next_rot) = poses

@@ -23,6 +23,20 @@ from unn_rl.modules.rotations import matrix_to_rotvec, rotvec_to_matrix
 TRACKING = "tracking"  # the info key of Eq. 15's value, unweighted
 
 
+def effector_poses(limb, data: TensorDictBase) -> tuple[tuple[torch.Tensor, torch.Tensor], ...]:
+    """A limb's effector pose now and at the next step, by forward kinematics.
+
+    Args:
+        limb: the env's limb (its kinematic chain gives the effector pose).
+        data: a batch holding the limb's joint positions now and next.
+
+    Returns:
+        ``((position, rotation), (next position, next rotation))``, (..., 3) and (..., 3, 3).
+    """
+    with torch.no_grad():
+        return limb.chain(data[keys.joint_pos(limb.name)]), limb.chain(data["next", *keys.joint_pos(limb.name)])
+
+
 def make_residual_reward(
     env: UNNEnv, alpha: float, angular_weight: float, weight: float = 1.0, env_reward_weight: float = 0.0
 ) -> Callable[[TensorDictBase], TensorDictBase]:
@@ -41,15 +55,13 @@ def make_residual_reward(
     """
     dt = 1.0 / env.control_rate
     # A mobile base has no effector to track.
-    chains = {limb.name: limb.chain for limb in env.effectors}
+    effectors = env.effectors
 
     def residual(data: TensorDictBase) -> TensorDictBase:
         distances = []
-        for name, chain in chains.items():
-            with torch.no_grad():
-                pos, rot = chain(data[keys.joint_pos(name)])
-                reached_pos, reached_rot = chain(data["next", *keys.joint_pos(name)])
-            command = data[keys.command(name)]
+        for limb in effectors:
+            (pos, rot), (reached_pos, reached_rot) = effector_poses(limb, data)
+            command = data[keys.command(limb.name)]
             target_pos = pos + command[..., :3] * keys.COMMAND_LINEAR_SCALE * dt
             target_rot = rotvec_to_matrix(command[..., 3:] * keys.COMMAND_ANGULAR_SCALE * dt) @ rot
             angle = matrix_to_rotvec(target_rot @ reached_rot.transpose(-1, -2)).norm(dim=-1)

@@ -19,6 +19,7 @@ from tensordict import TensorDictBase
 
 from unn_rl import keys
 from unn_rl.envs.unn_env import INFO, UNNEnv
+from unn_rl.recovery import effector_poses
 
 SQUEEZE = "squeeze"  # the info key of the unrealised stretch (m/s), unweighted
 
@@ -36,20 +37,6 @@ def stretch(first: torch.Tensor, second: torch.Tensor, first_velocity: torch.Ten
     """
     line = torch.nn.functional.normalize(first - second, dim=-1)
     return ((first_velocity - second_velocity) * line).sum(-1)
-
-
-def effector_poses(limb, data: TensorDictBase) -> tuple[tuple[torch.Tensor, torch.Tensor], ...]:
-    """A limb's effector pose now and at the next step, by forward kinematics.
-
-    Args:
-        limb: the env's limb (its kinematic chain gives the effector pose).
-        data: a batch holding the limb's joint positions now and next.
-
-    Returns:
-        ``((position, rotation), (next position, next rotation))``, (..., 3) and (..., 3, 3).
-    """
-    with torch.no_grad():
-        return limb.chain(data[keys.joint_pos(limb.name)]), limb.chain(data["next", *keys.joint_pos(limb.name)])
 
 
 def effector_motion(limb, data: TensorDictBase, dt: float,

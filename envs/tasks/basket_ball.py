@@ -290,6 +290,10 @@ class BasketBall(Task):
         """Where the ball comes down through the seat's height (batch, 3), world frame (:func:`ballistic_landing`)."""
         return ballistic_landing(*self.ball_state(physics), self.seat(physics)[:, 2], self.gravity)
 
+    def _hand_positions(self, physics: BatchedPhysics) -> list[torch.Tensor]:
+        """Each hand's palm position (batch, 3), in the chassis frame, in the order of ``HANDS``."""
+        return [pose(physics)[0] for pose in self._poses[: len(HANDS)]]
+
     def _up(self, physics: BatchedPhysics) -> np.ndarray:
         return physics.qpos[:, self._ball_qpos.start + 2] >= self.drop_height
 
@@ -309,8 +313,8 @@ class BasketBall(Task):
         seat = self.seat(physics)
         distance = (ball - seat).norm(dim=-1)
         miss = (ballistic_landing(ball, velocity, seat[:, 2], self.gravity) - seat).norm(dim=-1)
-        home = torch.stack([torch.exp(-(((pose(physics)[0] - ready).norm(dim=-1) / self.home_scale) ** 2))
-                            for pose, ready in zip(self._poses[: len(HANDS)], self._ready)]).mean(dim=0)
+        home = torch.stack([torch.exp(-(((hand - ready).norm(dim=-1) / self.home_scale) ** 2))
+                            for hand, ready in zip(self._hand_positions(physics), self._ready)]).mean(dim=0)
         return {"alive": up, "ball_still": up * torch.exp(-velocity.norm(dim=-1)),
                 "approach": up * torch.exp(-((distance / self.approach_scale) ** 2)),
                 "intercept": up * torch.exp(-((miss / self.intercept_scale) ** 2)),
@@ -320,8 +324,8 @@ class BasketBall(Task):
         return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
 
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
-        hands = [pose(physics)[0] for pose in self._poses[: len(HANDS)]]
-        strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach for hand, mount in zip(hands, self._mounts))
+        strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach
+                      for hand, mount in zip(self._hand_positions(physics), self._mounts))
         if self.base_reach is not None:  # the base starts at the origin
             strayed = strayed + (self._poses[-1](physics)[0][:, :2].norm(dim=-1) > self.base_reach)
         return ~self._up(physics) | strayed.numpy().astype(bool)
