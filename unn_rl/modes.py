@@ -48,6 +48,7 @@ from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_p
 from unn_rl.recovery import make_residual_reward
 from unn_rl.squeeze import make_squeeze_penalty
 from unn_rl.store import PRETRAINED_DIR, load_module, read_module
+from unn_rl.unrealised import make_unrealised_penalty
 
 OUTPUT_SOURCES = ("pretrained", "analytic")
 
@@ -136,7 +137,7 @@ class CommandTracking:
 
 @dataclasses.dataclass
 class FreshTaskModule(CommandTracking):
-    """What a mode that trains a fresh task module sets: tracking, the squeeze penalty, the bound.
+    """What a mode that trains a fresh task module sets: tracking, the penalties, the bound.
 
     Attributes:
         command_bound: each command component lies in [-command_bound, command_bound] of the
@@ -148,19 +149,23 @@ class FreshTaskModule(CommandTracking):
             place the effector, not to turn it, the legs). Stored with the module.
         squeeze_weight: reward per m/s of two effectors' commanded stretch that they do not carry
             out (:mod:`unn_rl.squeeze`); 0 trains without it. Needs a task of two effectors.
+        unrealised_weight: reward per m/s of command the effectors do not carry out, every
+            component (:mod:`unn_rl.unrealised`); 0 trains without it.
         tracking_weight, alpha, angular_weight: see :class:`CommandTracking`.
     """
 
     command_bound: float = 1.0
     command_space: str = "twist"
     squeeze_weight: float = 0.0
+    unrealised_weight: float = 0.0
 
     def __post_init__(self):
         super().__post_init__()
         check_field(0 < self.command_bound <= 1, "command_bound", f"must be in (0, 1], got {self.command_bound}")
         check_field(self.command_space in keys.COMMAND_SPACES, "command_space",
                     f"must be one of {sorted(keys.COMMAND_SPACES)}, got {self.command_space!r}")
-        check_field(self.squeeze_weight >= 0, "squeeze_weight", f"must be >= 0, got {self.squeeze_weight}")
+        for name in ("squeeze_weight", "unrealised_weight"):
+            check_field(getattr(self, name) >= 0, name, f"must be >= 0, got {getattr(self, name)}")
 
 
 @dataclasses.dataclass
@@ -170,8 +175,8 @@ class UNNMode(FreshTaskModule):
     Attributes:
         output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
             squares) or a folder holding ``<robot>_output.unnmod``.
-        command_bound, command_space, squeeze_weight, tracking_weight, alpha, angular_weight: see
-            :class:`FreshTaskModule`.
+        command_bound, command_space, squeeze_weight, unrealised_weight, tracking_weight, alpha,
+            angular_weight: see :class:`FreshTaskModule`.
     """
 
     name: str = "unn"
@@ -188,8 +193,8 @@ class HCLMode(FreshTaskModule):
 
     Attributes:
         robot: the virtual robot's config, put on every limb of the task.
-        command_bound, command_space, squeeze_weight, tracking_weight, alpha, angular_weight: see
-            :class:`FreshTaskModule`.
+        command_bound, command_space, squeeze_weight, unrealised_weight, tracking_weight, alpha,
+            angular_weight: see :class:`FreshTaskModule`.
     """
 
     name: str = "hcl"
@@ -410,6 +415,8 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                                                    env_reward_weight=1.0))
         if mode.squeeze_weight > 0:
             transforms.append(make_squeeze_penalty(env, mode.squeeze_weight))
+        if mode.unrealised_weight > 0:
+            transforms.append(make_unrealised_penalty(env, mode.unrealised_weight, mode.angular_weight))
         actor = make_unn_pipeline(limbs, task, trained=keys.TASK_STAGE,
                                   keep_intermediate=bool(transforms) or keep_intermediate)
         transform = _chained(transforms)

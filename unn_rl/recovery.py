@@ -37,6 +37,27 @@ def effector_poses(limb, data: TensorDictBase) -> tuple[tuple[torch.Tensor, torc
         return limb.chain(data[keys.joint_pos(limb.name)]), limb.chain(data["next", *keys.joint_pos(limb.name)])
 
 
+def command_error(limb, data: TensorDictBase, angular_weight: float, dt: float) -> torch.Tensor:
+    """Eq. 15's distance ``d``: how far a limb's effector ended from the pose its command asked for.
+
+    Args:
+        limb: the env's limb (its kinematic chain gives the effector pose).
+        data: a batch holding the limb's ``command`` and its joint positions now and next.
+        angular_weight: metres per radian of the orientation error.
+        dt: the control period (s) over which the command moves the effector.
+
+    Returns:
+        The position error plus ``angular_weight`` times the rotation angle between the commanded and
+        the reached orientation, (...), in metres.
+    """
+    (pos, rot), (reached_pos, reached_rot) = effector_poses(limb, data)
+    command = data[keys.command(limb.name)]
+    target_pos = pos + command[..., :3] * keys.COMMAND_LINEAR_SCALE * dt
+    target_rot = rotvec_to_matrix(command[..., 3:] * keys.COMMAND_ANGULAR_SCALE * dt) @ rot
+    angle = matrix_to_rotvec(target_rot @ reached_rot.transpose(-1, -2)).norm(dim=-1)
+    return (target_pos - reached_pos).norm(dim=-1) + angular_weight * angle
+
+
 def make_residual_reward(
     env: UNNEnv, alpha: float, angular_weight: float, weight: float = 1.0, env_reward_weight: float = 0.0
 ) -> Callable[[TensorDictBase], TensorDictBase]:
@@ -58,15 +79,8 @@ def make_residual_reward(
     effectors = env.effectors
 
     def residual(data: TensorDictBase) -> TensorDictBase:
-        distances = []
-        for limb in effectors:
-            (pos, rot), (reached_pos, reached_rot) = effector_poses(limb, data)
-            command = data[keys.command(limb.name)]
-            target_pos = pos + command[..., :3] * keys.COMMAND_LINEAR_SCALE * dt
-            target_rot = rotvec_to_matrix(command[..., 3:] * keys.COMMAND_ANGULAR_SCALE * dt) @ rot
-            angle = matrix_to_rotvec(target_rot @ reached_rot.transpose(-1, -2)).norm(dim=-1)
-            distances.append((target_pos - reached_pos).norm(dim=-1) + angular_weight * angle)
-        residual_reward = torch.exp(-alpha * torch.stack(distances, -1).mean(-1)).unsqueeze(-1)
+        distances = torch.stack([command_error(limb, data, angular_weight, dt) for limb in effectors], -1)
+        residual_reward = torch.exp(-alpha * distances.mean(-1)).unsqueeze(-1)
         reward = env_reward_weight * data["next", "reward"] + weight * residual_reward
         data["next", "reward"] = reward.to(data["next", "reward"].dtype)
         data["next", INFO, TRACKING] = residual_reward.to(torch.float32)  # logged beside the task's terms

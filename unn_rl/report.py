@@ -10,8 +10,8 @@ the jobs of every seed.
 
 Curves are drawn one panel per reward: rows of mode ``recovery_residual`` were trained on Eq. 15,
 not on the task's reward, rows with a ``mode.tracking_weight`` on the task's reward plus Eq.
-15's tracking, rows with a ``mode.squeeze_weight`` on either less the squeeze penalty; each reward
-gets a panel of its own.
+15's tracking, rows with a ``mode.squeeze_weight`` or a ``mode.unrealised_weight`` on either less
+that penalty; each reward gets a panel of its own.
 
 Performance is the mean of the row's metric over every evaluation episode of every seed; its 95%
 interval is a two-level bootstrap (seeds resampled, then episodes within each seed), so it holds
@@ -37,6 +37,7 @@ DEFAULT_FIGURE = "task reward"
 REWARD_PANELS = {"recovery_residual": "Eq. 15 residual reward"}
 TRACKING_PANEL = "task reward + Eq. 15 tracking"
 SQUEEZE_PANEL = " - squeeze penalty"  # appended to the panel of a job trained with it
+UNREALISED_PANEL = " - unrealised-command penalty"  # likewise
 
 
 class ReportError(ValueError):
@@ -74,11 +75,12 @@ def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
 
 
 def _reward_panel(mode: dict[str, Any]) -> str:
-    """The reward a job's curve is in: the task's, Eq. 15's, or the task's plus tracking, less the squeeze penalty."""
+    """The reward a job's curve is in: the task's, Eq. 15's, or the task's plus tracking, less the penalties."""
     if mode.get("name") in REWARD_PANELS:
         return REWARD_PANELS[mode["name"]]
     panel = TRACKING_PANEL if (mode.get("tracking_weight") or 0) > 0 else DEFAULT_FIGURE
-    return f"{panel}{SQUEEZE_PANEL}" if (mode.get("squeeze_weight") or 0) > 0 else panel
+    penalties = ((SQUEEZE_PANEL, "squeeze_weight"), (UNREALISED_PANEL, "unrealised_weight"))
+    return panel + "".join(name for name, weight in penalties if (mode.get(weight) or 0) > 0)
 
 
 def _read_curve(path: str) -> tuple[np.ndarray, np.ndarray] | None:
