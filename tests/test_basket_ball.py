@@ -185,6 +185,30 @@ def test_the_ball_drops_without_a_catch():
     env.close()
 
 
+@pytest.mark.parametrize("hand", ["kuka", "hcl_mounted"])
+def test_held_starts_put_the_ball_on_the_palms_in_training_episodes_only(hand):
+    """With held_start 1 a training episode's ball starts where a caught ball sits, sticks to the
+    still palms and stays up; a test env's episodes, and a training env's at held_start 0, are
+    thrown as before."""
+    def first_steps(held_start, training):
+        env = _env(hand, hand, batch_size=3, held_start=held_start)
+        env.task.training = training
+        still = env.action_spec.zero()
+        rollout = env.rollout(30, policy=lambda td: td.update(still), break_when_any_done=False)
+        seat, held = env.task.seat(env.physics), env.task.grasp.held.any(axis=1)
+        env.close()
+        return rollout, seat, held
+
+    rollout, seat, held = first_steps(1.0, training=True)
+    ball = rollout[keys.TASK_OBS][:, 0, :3].double()  # the world frame, the task's default
+    torch.testing.assert_close(ball, seat, atol=0.02, rtol=0)  # the still palms have not moved since
+    assert held.all() and (rollout["next", INFO, "kept"] == 1).all() and not rollout["next", keys.DONE].any()
+    thrown, _, _ = first_steps(0.0, training=True)
+    assert (thrown[keys.TASK_OBS][:, 0, :3].double() - ball).norm(dim=-1).min() > 0.5
+    for held_start in (0.0, 1.0):
+        torch.testing.assert_close(first_steps(held_start, training=False)[0][keys.TASK_OBS], thrown[keys.TASK_OBS])
+
+
 def test_hands_report_in_the_chassis_frame():
     """An arm's palm and a virtual hand at the same ready point report the same effector position."""
     arm, virtual = _env("kuka", "kuka"), _env("hcl_mounted", "hcl_mounted")
@@ -222,6 +246,8 @@ def test_bad_basket_ball_settings_are_refused():
         BasketBall({"left": load_robot_config("leg_type1"), "right": load_robot_config("kuka")})
     with pytest.raises(ValueError, match="ball_frame must be one of"):
         BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, ball_frame="chassis")
+    with pytest.raises(ValueError, match="held_start must be a share in"):
+        BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, held_start=1.5)
     with pytest.raises(ValueError, match="base_reach must be > 0"):
         BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, base_reach=0.0)
     with pytest.raises(ValueError, match="flight_time needs 0 < low <= high"):

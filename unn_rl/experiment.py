@@ -148,8 +148,10 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
         seed: the env's base seed.
         time_limit: episode length in policy steps; the task's own (``task.time_limit``) when None.
         training: a training env, whose first episodes are staggered when ``env.stagger_episodes``
-            is set and whose actuators are randomised as ``env.actuator_gains`` and
-            ``env.actuator_lock_probability`` say; test envs run whole episodes on the robots as built.
+            is set, whose actuators are randomised as ``env.actuator_gains`` and
+            ``env.actuator_lock_probability`` say and whose task may start episodes in a later phase
+            (:attr:`~unn_rl.envs.tasks.base.Task.training`); test envs run whole episodes from the
+            start on the robots as built.
 
     Returns:
         The env.
@@ -158,6 +160,7 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
     task = make_task(settings)
     if time_limit is not None:
         task.time_limit = int(time_limit)
+    task.training = training
     randomization = dict(actuator_gains=tuple(env.actuator_gains),
                          actuator_lock_probability=env.actuator_lock_probability) if training else {}
     return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed,

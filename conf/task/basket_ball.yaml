@@ -24,3 +24,4 @@ flight_time: [0.8, 1.1]       # s, to reach the catch point
 ready: {left: [0.3, 0.12, 0.95], right: [0.3, -0.12, 0.95]}  # m, palms' start, chassis frame
 hand_size: [0.07, 0.07, 0.04] # m, half-sizes of each palm box
 catch_rule: each              # the ball sticks to a palm it touches; all: only once both palms touch it
+held_start: 0.0               # share of training episodes that start with the ball at rest on the palms (tests: all thrown)

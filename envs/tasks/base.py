@@ -52,6 +52,10 @@ class Task(abc.ABC):
     #: so simulations whose episodes end at the time limit reset together, in groups: for tasks
     #: whose resets cost about the same whatever the number of simulations reset.
     stagger_step: int = 1
+    #: whether the env's episodes are training episodes (:func:`unn_rl.experiment.make_env` sets it):
+    #: a task may start some of those in a later phase of the task, to practise it; test episodes
+    #: always start from the beginning.
+    training: bool = False
 
     def __init__(self, robots: Mapping[str, RobotConfig], reward_weights: Mapping[str, float], time_limit: int):
         if set(robots) != set(self.limb_kinds):

@@ -45,6 +45,9 @@ that drives the base and holds the hands there catches every throw (the hand-wri
 a hand that keeps moving after a catch carries the ball with it until it strays beyond
 ``hand_reach`` (weight 0 by default; it did not lift the learned HCL's figures,
 ``results/basket_ball/README.md``).
+With ``held_start`` above 0, that share of the training episodes starts with the ball at rest on
+the palms (it sticks to them in the first steps), so that holding, which a policy otherwise
+practises only after its rare catches, is trained from the start; test episodes are all thrown.
 The episode terminates when the ball falls below ``drop_height`` (that step earns nothing), when
 the base strays beyond ``base_reach`` of its start (if set), and when a hand is farther than
 ``hand_reach`` from its mount: no arm can be, and a virtual hand must
@@ -139,6 +142,9 @@ class BasketBall(Task):
             horizontally (m); None: it may roam.
         ball_frame: the task observation's frame: ``"world"``, or ``"base"``, the ball's position
             and velocity relative to the chassis (world axes: the base does not turn).
+        held_start: the share of training episodes (:attr:`~unn_rl.envs.tasks.base.Task.training`)
+            that start with the ball at rest on the palms, where a caught ball sits, instead of
+            thrown; test episodes are all thrown.
     """
 
     name = "basket_ball"
@@ -172,6 +178,7 @@ class BasketBall(Task):
         base_reach: float | None = None,
         ball_frame: str = "world",
         home_scale: float = 0.2,
+        held_start: float = 0.0,
     ):
         hands = {}
         for limb, config in robots.items():
@@ -193,6 +200,9 @@ class BasketBall(Task):
         if base_reach is not None and base_reach <= 0:
             raise ValueError(f"base_reach must be > 0 or None, got {base_reach}")
         self.base_reach = None if base_reach is None else float(base_reach)
+        if not 0 <= held_start <= 1:
+            raise ValueError(f"held_start must be a share in [0, 1], got {held_start}")
+        self.held_start = float(held_start)
         if ball_frame not in BALL_FRAMES:
             raise ValueError(f"ball_frame must be one of {BALL_FRAMES}, got {ball_frame!r}")
         self.ball_frame = ball_frame
@@ -252,6 +262,9 @@ class BasketBall(Task):
         # The base and the virtual hands (attached at their ready points) start at home.
         self._start_qpos = [limb_start_pose(model, limb, pose.chain, self.ready.get(limb.name), orientation_weight=1.0)
                             for limb, pose in zip(limbs, self._poses)]
+        (left, _), (right, _), (base, base_rot) = (pose.chain(torch.from_numpy(np.asarray(start, dtype=np.float64)))
+                                                   for pose, start in zip(self._poses, self._start_qpos))
+        self._seat_at_start = (base + base_rot @ ((left + right) / 2) + self.seat_offset).numpy()
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos, qvel = physics.qpos[ids], np.zeros((len(ids), physics.model.nv))
@@ -261,6 +274,9 @@ class BasketBall(Task):
             start = self.throw_from + [0.0, rng.uniform(-self.throw_spread, self.throw_spread), 0.0]
             catch = self.catch_point + [*rng.uniform(-self.catch_spread, self.catch_spread), 0.0]
             time = rng.uniform(*self.flight_time)
+            if self.training and self.held_start and rng.random() < self.held_start:
+                qpos[row, self._ball_qpos] = [*self._seat_at_start, 1.0, 0.0, 0.0, 0.0]  # at rest on the palms
+                continue
             qpos[row, self._ball_qpos] = [*start, 1.0, 0.0, 0.0, 0.0]
             # The ballistic velocity that reaches the catch point after `time` seconds.
             qvel[row, self._ball_qvel.start : self._ball_qvel.start + 3] = (catch - start) / time - 0.5 * self._gravity * time
