@@ -115,4 +115,8 @@ def test_each_training_reward_gets_its_own_curve_panel():
     squeezed = {"name": "unn", "tracking_weight": 0.5, "squeeze_weight": 0.2}
     assert report._reward_panel(squeezed) == report.TRACKING_PANEL + report.SQUEEZE_PANEL
     assert report._reward_panel({"name": "unn", "squeeze_weight": 0.2}) == report.DEFAULT_FIGURE + report.SQUEEZE_PANEL
+    unrealised = {"name": "unn", "tracking_weight": 0.5, "unrealised_weight": 1.0}
+    assert report._reward_panel(unrealised) == report.TRACKING_PANEL + report.UNREALISED_PANEL
+    both = {"name": "unn", "squeeze_weight": 0.2, "unrealised_weight": 1.0}
+    assert report._reward_panel(both) == report.DEFAULT_FIGURE + report.SQUEEZE_PANEL + report.UNREALISED_PANEL
     assert report._reward_panel({"name": "recovery_residual"}) == report.REWARD_PANELS["recovery_residual"]
