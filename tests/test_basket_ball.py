@@ -156,6 +156,29 @@ def test_the_episode_ends_when_the_base_strays_beyond_base_reach():
     env.close()
 
 
+@pytest.mark.parametrize("reach_limit", ["end", "tendon"])
+def test_a_virtual_hand_driven_away_ends_the_episode_or_is_held_at_reach(reach_limit):
+    env = _env("hcl_mounted", "hcl_mounted", batch_size=2, catch_point=(1.5, 0.0, 1.1), reach_limit=reach_limit,
+               time_limit=200)
+    drive = env.action_spec.zero()
+    drive["left", keys.ACTION][0, 1] = 1.0  # simulation 0's left hand drives out sideways, 1 holds still
+    rollout = env.rollout(40, policy=lambda td: td.update(drive), break_when_any_done=False)  # the ball still up
+    mount = env.task._mounts[0]
+    reached = (rollout["next", "left", keys.JOINT_POS][0, :, :3].double() + torch.from_numpy(
+        env.task.ready["left"]) - mount).norm(dim=-1)
+    terminated = rollout["next", keys.TERMINATED][..., 0]
+    if reach_limit == "end":
+        assert terminated[0].any() and reached[int(terminated[0].int().argmax())] > env.task.hand_reach
+    else:  # at full stretch the hand stays, as an arm's would, and the episode goes on
+        # The constraint is soft: the hand overshoots by a centimetre or so as it arrives, then sits at reach.
+        assert reached.max() < env.task.hand_reach + 0.02
+        torch.testing.assert_close(reached[-10:], torch.full((10,), env.task.hand_reach, dtype=reached.dtype),
+                                   atol=0.005, rtol=0)
+        assert not terminated[0].any()
+    assert not terminated[1].any()
+    env.close()
+
+
 def test_hands_home_pays_for_palms_at_their_ready_points():
     """1 while both virtual hands hold their ready points; it falls as one is driven off, by the
     length scale's Gaussian of its distance averaged over the two hands."""
@@ -246,6 +269,8 @@ def test_bad_basket_ball_settings_are_refused():
         BasketBall({"left": load_robot_config("leg_type1"), "right": load_robot_config("kuka")})
     with pytest.raises(ValueError, match="ball_frame must be one of"):
         BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, ball_frame="chassis")
+    with pytest.raises(ValueError, match="reach_limit must be one of"):
+        BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, reach_limit="wall")
     with pytest.raises(ValueError, match="held_start must be a share in"):
         BasketBall({"left": load_robot_config("kuka"), "right": load_robot_config("kuka")}, held_start=1.5)
     with pytest.raises(ValueError, match="base_reach must be > 0"):

@@ -14,6 +14,7 @@ ball_radius: 0.12             # m
 ball_mass: 0.3                # kg
 drop_height: 0.6              # m: the episode ends below it; the `kept` metric counts steps above (Table 5)
 hand_reach: 1.05              # m: the episode ends when a palm strays farther from its mount (virtual hands)
+reach_limit: end              # end: so it does; tendon: a length-limited tendon holds a virtual hand within hand_reach
 base_reach: null              # m: the episode ends when the base strays farther from its start; null: it may roam
 ball_frame: world             # the task observation's frame; base: the ball relative to the chassis
 throw_from: [1.2, 0.0, 1.0]   # m, world frame (the base starts at the origin, facing +x)

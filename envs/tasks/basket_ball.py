@@ -51,7 +51,9 @@ practises only after its rare catches, is trained from the start; test episodes 
 The episode terminates when the ball falls below ``drop_height`` (that step earns nothing), when
 the base strays beyond ``base_reach`` of its start (if set), and when a hand is farther than
 ``hand_reach`` from its mount: no arm can be, and a virtual hand must
-stay within an arm's reach (one that may roam keeps the ball "up" by flying off with it). Joint
+stay within an arm's reach (one that may roam keeps the ball "up" by flying off with it). With
+``reach_limit="tendon"`` a length-limited tendon from the mount holds a virtual hand within
+``hand_reach`` instead, as an arm stops at full stretch, and straying ends no episode. Joint
 limits on the virtual hands would bound them too, but trap them: a hand pushed against a limit
 moves the same whatever the command, so nothing brings the command back (PPO's HCL policies ended
 with their hands pinned there, away from the ball). Metric ``kept``: 1 per step with the ball
@@ -73,7 +75,7 @@ from unn_rl.envs.grasp import WeldGrasp
 from unn_rl.envs.ik import limb_start_pose
 from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
-from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
+from unn_rl.envs.robot_builder import EFFECTOR_SITE, WORLD_CONAFFINITY, WORLD_CONTYPE
 from unn_rl.envs.robot_config import RobotConfig, load_robot_config
 from unn_rl.envs.tasks.base import Task, TaskInterfaceError
 
@@ -82,6 +84,8 @@ BASE = "base"
 BALL = "ball"
 PALM = "gripper"  # the tool geom each hand holds
 BALL_FRAMES = ("world", "base")
+# How a virtual hand is kept within hand_reach of its mount: the episode ends, or a tendon holds it.
+REACH_LIMITS = ("end", "tendon")
 
 
 def ballistic_landing(ball: torch.Tensor, velocity: torch.Tensor, height: torch.Tensor, gravity: float) -> torch.Tensor:
@@ -138,6 +142,9 @@ class BasketBall(Task):
         home_scale: length scale of the ``hands_home`` term (m).
         catch_rule: ``"all"``: the ball sticks once both palms touch it; ``"each"``: once one does.
         hand_reach: the episode ends when a palm is farther than this from its mount (m).
+        reach_limit: ``"end"``: so it does; ``"tendon"``: a virtual hand is held within
+            ``hand_reach`` of its mount by a length-limited tendon, as an arm stops at full
+            stretch, and straying ends no episode.
         base_reach: the episode ends when the base is farther than this from where it started,
             horizontally (m); None: it may roam.
         ball_frame: the task observation's frame: ``"world"``, or ``"base"``, the ball's position
@@ -179,6 +186,7 @@ class BasketBall(Task):
         ball_frame: str = "world",
         home_scale: float = 0.2,
         held_start: float = 0.0,
+        reach_limit: str = "end",
     ):
         hands = {}
         for limb, config in robots.items():
@@ -200,6 +208,9 @@ class BasketBall(Task):
         if base_reach is not None and base_reach <= 0:
             raise ValueError(f"base_reach must be > 0 or None, got {base_reach}")
         self.base_reach = None if base_reach is None else float(base_reach)
+        if reach_limit not in REACH_LIMITS:
+            raise ValueError(f"reach_limit must be one of {REACH_LIMITS}, got {reach_limit!r}")
+        self.reach_limit = reach_limit
         if not 0 <= held_start <= 1:
             raise ValueError(f"held_start must be a share in [0, 1], got {held_start}")
         self.held_start = float(held_start)
@@ -232,6 +243,10 @@ class BasketBall(Task):
             # A virtual hand is attached at its ready point; an arm stands on the mount.
             offset = self.ready[limb] - self._mount_position(limb) if config.kind == "virtual" else np.zeros(3)
             robots[limb] = attach_robot(arena, config, f"{limb}/", pos=tuple(offset), mount=mount)
+            if config.kind == "virtual" and self.reach_limit == "tendon":
+                reach = arena.add_tendon(name=f"{limb}/reach", limited=True, range=[0.0, self.hand_reach])
+                reach.wrap_site(mount)
+                reach.wrap_site(robots[limb].name(EFFECTOR_SITE))
         robots[BASE] = base
         ball = arena.worldbody.add_body(name=BALL, pos=self.throw_from.tolist())
         ball.add_freejoint(name=BALL)
@@ -340,8 +355,10 @@ class BasketBall(Task):
         return {"kept": torch.from_numpy(self._up(physics)).to(torch.float64)}
 
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
-        strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach
-                      for hand, mount in zip(self._hand_positions(physics), self._mounts))
+        strayed = torch.zeros(physics.batch_size, dtype=torch.bool)
+        if self.reach_limit == "end":
+            strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach
+                          for hand, mount in zip(self._hand_positions(physics), self._mounts))
         if self.base_reach is not None:  # the base starts at the origin
             strayed = strayed + (self._poses[-1](physics)[0][:, :2].norm(dim=-1) > self.base_reach)
         return ~self._up(physics) | strayed.numpy().astype(bool)
