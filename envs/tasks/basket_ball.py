@@ -357,8 +357,8 @@ class BasketBall(Task):
     def terminated(self, physics: BatchedPhysics) -> np.ndarray:
         strayed = torch.zeros(physics.batch_size, dtype=torch.bool)
         if self.reach_limit == "end":
-            strayed = sum((hand - mount).norm(dim=-1) > self.hand_reach
-                          for hand, mount in zip(self._hand_positions(physics), self._mounts))
+            for hand, mount in zip(self._hand_positions(physics), self._mounts):
+                strayed |= (hand - mount).norm(dim=-1) > self.hand_reach
         if self.base_reach is not None:  # the base starts at the origin
-            strayed = strayed + (self._poses[-1](physics)[0][:, :2].norm(dim=-1) > self.base_reach)
-        return ~self._up(physics) | strayed.numpy().astype(bool)
+            strayed |= self._poses[-1](physics)[0][:, :2].norm(dim=-1) > self.base_reach
+        return ~self._up(physics) | strayed.numpy()
