@@ -277,9 +277,9 @@ class BasketBall(Task):
         # The base and the virtual hands (attached at their ready points) start at home.
         self._start_qpos = [limb_start_pose(model, limb, pose.chain, self.ready.get(limb.name), orientation_weight=1.0)
                             for limb, pose in zip(limbs, self._poses)]
-        (left, _), (right, _), (base, base_rot) = (pose.chain(torch.from_numpy(np.asarray(start, dtype=np.float64)))
-                                                   for pose, start in zip(self._poses, self._start_qpos))
-        self._seat_at_start = (base + base_rot @ ((left + right) / 2) + self.seat_offset).numpy()
+        start_poses = [pose.chain(torch.from_numpy(np.asarray(start, dtype=np.float64)))
+                       for pose, start in zip(self._poses, self._start_qpos)]
+        self._seat_at_start = self._seat_of(*start_poses).numpy()
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos, qvel = physics.qpos[ids], np.zeros((len(ids), physics.model.nv))
@@ -308,8 +308,13 @@ class BasketBall(Task):
 
     def seat(self, physics: BatchedPhysics) -> torch.Tensor:
         """Where a caught ball sits (batch, 3), world frame: above the palms' midpoint."""
-        (left, _), (right, _), (base, base_rot) = (pose(physics) for pose in self._poses)
-        midpoint = base + (base_rot @ ((left + right) / 2)[..., None])[..., 0]
+        return self._seat_of(*(pose(physics) for pose in self._poses))
+
+    def _seat_of(self, left: tuple[torch.Tensor, torch.Tensor], right: tuple[torch.Tensor, torch.Tensor],
+                 base: tuple[torch.Tensor, torch.Tensor]) -> torch.Tensor:
+        """The seat for the hands' poses (chassis frame) and the base's (world frame), each (position, rotation)."""
+        (left_pos, _), (right_pos, _), (base_pos, base_rot) = left, right, base
+        midpoint = base_pos + (base_rot @ ((left_pos + right_pos) / 2)[..., None])[..., 0]
         return midpoint + self.seat_offset
 
     @property
