@@ -58,6 +58,11 @@ def command_error(limb, data: TensorDictBase, angular_weight: float, dt: float) 
     return (target_pos - reached_pos).norm(dim=-1) + angular_weight * angle
 
 
+def mean_command_error(effectors, data: TensorDictBase, angular_weight: float, dt: float) -> torch.Tensor:
+    """:func:`command_error` averaged over ``effectors`` (the env's limbs with an effector), (...), in metres."""
+    return torch.stack([command_error(limb, data, angular_weight, dt) for limb in effectors], -1).mean(-1)
+
+
 def make_residual_reward(
     env: UNNEnv, alpha: float, angular_weight: float, weight: float = 1.0, env_reward_weight: float = 0.0
 ) -> Callable[[TensorDictBase], TensorDictBase]:
@@ -79,8 +84,7 @@ def make_residual_reward(
     effectors = env.effectors
 
     def residual(data: TensorDictBase) -> TensorDictBase:
-        distances = torch.stack([command_error(limb, data, angular_weight, dt) for limb in effectors], -1)
-        residual_reward = torch.exp(-alpha * distances.mean(-1)).unsqueeze(-1)
+        residual_reward = torch.exp(-alpha * mean_command_error(effectors, data, angular_weight, dt)).unsqueeze(-1)
         reward = env_reward_weight * data["next", "reward"] + weight * residual_reward
         data["next", "reward"] = reward.to(data["next", "reward"].dtype)
         data["next", INFO, TRACKING] = residual_reward.to(torch.float32)  # logged beside the task's terms

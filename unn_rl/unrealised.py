@@ -17,7 +17,7 @@ import torch
 from tensordict import TensorDictBase
 
 from unn_rl.envs.unn_env import INFO, UNNEnv
-from unn_rl.recovery import command_error
+from unn_rl.recovery import mean_command_error
 
 UNREALISED = "unrealised"  # the info key of the unrealised command rate (m/s), unweighted
 
@@ -40,8 +40,7 @@ def make_unrealised_penalty(env: UNNEnv, weight: float, angular_weight: float
     effectors = env.effectors  # a mobile base carries out its command itself
 
     def penalise(data: TensorDictBase) -> TensorDictBase:
-        errors = torch.stack([command_error(limb, data, angular_weight, dt) for limb in effectors], -1)
-        unrealised = (errors.mean(-1) / dt).unsqueeze(-1)
+        unrealised = (mean_command_error(effectors, data, angular_weight, dt) / dt).unsqueeze(-1)
         reward = data["next", "reward"]
         data["next", "reward"] = (reward - weight * unrealised).to(reward.dtype)
         data["next", INFO, UNREALISED] = unrealised.to(torch.float32)  # logged beside the task's terms
