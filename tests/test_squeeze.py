@@ -1,6 +1,7 @@
 """The squeeze penalty: it charges the stretch two effectors are commanded and do not carry out."""
 import pytest
 import torch
+from command_batch import one_step_batch
 from tensordict import TensorDict
 
 from unn_rl import keys
@@ -24,20 +25,6 @@ def _env(robot: str) -> UNNEnv:
     return UNNEnv(CooperativeMovePlank({"left": config, "right": config}), batch_size=2)
 
 
-def _batch(env: UNNEnv, left_command: torch.Tensor, moved: torch.Tensor | None = None) -> TensorDict:
-    """One step's batch: the left effector commanded ``left_command``, the right one nothing; the
-    joints move by ``moved`` (per limb, or not at all)."""
-    reset = env.reset()
-    data = TensorDict({}, batch_size=[2])
-    for limb in env.limbs:
-        pos = reset[keys.joint_pos(limb.name)]
-        data[keys.joint_pos(limb.name)] = pos
-        data["next", *keys.joint_pos(limb.name)] = pos + (0 if moved is None else moved[limb.name])
-        data[keys.command(limb.name)] = left_command if limb.name == "left" else torch.zeros(2, 6)
-    data["next", "reward"] = torch.ones(2, 1)
-    return data
-
-
 def _line(env: UNNEnv, data: TensorDict) -> torch.Tensor:
     left, right = (limb.chain(data[keys.joint_pos(limb.name)])[0] for limb in env.limbs)
     return torch.nn.functional.normalize(left - right, dim=-1).float()
@@ -45,7 +32,7 @@ def _line(env: UNNEnv, data: TensorDict) -> torch.Tensor:
 
 def test_an_unrealised_stretch_is_charged_and_a_sideways_command_is_not():
     env = _env("generic3")
-    data = _batch(env, torch.zeros(2, 6))
+    data = one_step_batch(env, torch.zeros(2, 6))
     line = _line(env, data)
     sideways = torch.nn.functional.normalize(torch.linalg.cross(line, torch.tensor([0.0, 0.0, 1.0]).expand_as(line)),
                                              dim=-1)
@@ -59,12 +46,12 @@ def test_an_unrealised_stretch_is_charged_and_a_sideways_command_is_not():
 
 def test_a_stretch_the_effectors_carry_out_costs_nothing():
     env = _env("hcl")  # a free effector: its first three joint coordinates are its position
-    line = _line(env, _batch(env, torch.zeros(2, 6)))
+    line = _line(env, one_step_batch(env, torch.zeros(2, 6)))
     command = torch.cat([0.2 * line, torch.zeros(2, 3)], dim=-1)
     step = (command[:, :3] * keys.COMMAND_LINEAR_SCALE / env.control_rate).double()
     nq = env.limbs[0].nq
     moved = {"left": torch.cat([step, torch.zeros(2, nq - 3, dtype=step.dtype)], dim=-1), "right": 0}
-    out = make_squeeze_penalty(env, WEIGHT)(_batch(env, command, moved))
+    out = make_squeeze_penalty(env, WEIGHT)(one_step_batch(env, command, moved))
     assert out["next", INFO, SQUEEZE].abs().max() < 1e-4
     env.close()
 

@@ -1,6 +1,6 @@
 """The unrealised-command penalty: every component of a command the effectors do not carry out costs."""
 import torch
-from tensordict import TensorDict
+from command_batch import one_step_batch
 
 from unn_rl import keys
 from unn_rl.envs.robot_config import load_robot_config
@@ -17,26 +17,11 @@ def _env() -> UNNEnv:
     return UNNEnv(CooperativeMovePlank({"left": config, "right": config}), batch_size=2)
 
 
-def _batch(env: UNNEnv, left_command: torch.Tensor, left_moved: torch.Tensor | None = None) -> TensorDict:
-    """One step's batch: the left effector commanded ``left_command`` and its joints moved by
-    ``left_moved`` (or not at all), the right one commanded nothing and still."""
-    reset = env.reset()
-    data = TensorDict({}, batch_size=[2])
-    for limb in env.limbs:
-        pos = reset[keys.joint_pos(limb.name)]
-        moved = left_moved if limb.name == "left" and left_moved is not None else 0
-        data[keys.joint_pos(limb.name)] = pos
-        data["next", *keys.joint_pos(limb.name)] = pos + moved
-        data[keys.command(limb.name)] = left_command if limb.name == "left" else torch.zeros(2, 6)
-    data["next", "reward"] = torch.ones(2, 1)
-    return data
-
-
 def test_a_command_not_carried_out_costs_its_speed_averaged_over_the_effectors():
     env = _env()
     linear, angular = 0.1, 0.2  # shares of the command encoding's range
     command = torch.tensor([[linear, 0.0, 0.0, 0.0, 0.0, angular]] * 2)
-    out = make_unrealised_penalty(env, WEIGHT, ANGULAR_WEIGHT)(_batch(env, command))
+    out = make_unrealised_penalty(env, WEIGHT, ANGULAR_WEIGHT)(one_step_batch(env, command))
     rate = (linear * keys.COMMAND_LINEAR_SCALE + ANGULAR_WEIGHT * angular * keys.COMMAND_ANGULAR_SCALE) / 2
     torch.testing.assert_close(out["next", INFO, UNREALISED], torch.full((2, 1), rate))
     torch.testing.assert_close(out["next", "reward"], torch.full((2, 1), 1 - WEIGHT * rate))
@@ -49,7 +34,8 @@ def test_a_command_the_effector_carries_out_costs_nothing():
     step = (command[:, :3] * keys.COMMAND_LINEAR_SCALE / env.control_rate).double()
     nq = env.limbs[0].nq
     moved = torch.cat([step, torch.zeros(2, nq - 3, dtype=step.dtype)], dim=-1)
-    out = make_unrealised_penalty(env, WEIGHT, ANGULAR_WEIGHT)(_batch(env, command, moved))
+    batch = one_step_batch(env, command, {"left": moved, "right": 0})
+    out = make_unrealised_penalty(env, WEIGHT, ANGULAR_WEIGHT)(batch)
     assert out["next", INFO, UNREALISED].abs().max() < 1e-4
     torch.testing.assert_close(out["next", "reward"], torch.ones(2, 1), atol=1e-4, rtol=0)
     env.close()
