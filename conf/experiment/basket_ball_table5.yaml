@@ -15,7 +15,16 @@ task:
   time_limit: 500
   # The intercept term in place of the approach term: it pays all through a throw for the palms
   # being under where the ball will come down (results/basket_ball/README.md, correlated noise).
-  reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.0, intercept: 1.0}
+  # hands_home pays for palms near their ready points, where the hand-written catcher holds them:
+  # with the tendon below and without this term, the HCL task module's zero-shot transfer to
+  # Kuka-Kuka kept 79% of its original over six seeds, with it 98% (results/basket_ball/README.md).
+  reward_weights: {alive: 0.1, ball_still: 1.0, approach: 0.0, intercept: 1.0, hands_home: 0.5}
+  home_scale: 0.5
+  # A virtual hand is held within the arms' reach (0.9 m, conf/robot/kuka.yaml) by a tendon, as an
+  # arm stops at full stretch: ending the episode there instead cut most of the HCL original's
+  # test episodes short with the ball still up.
+  reach_limit: tendon
+  hand_reach: 0.9
   # The ball relative to the chassis: in the world frame a caught ball moves with the base, and a
   # policy that drives the base along the ball's velocity (as a catch asks) then drives away with it.
   ball_frame: base
