@@ -10,6 +10,10 @@ after the authors' prototypes (``reference/original_implementation_facts.md`` 3.
 * ``"all"``: the pads hold it only once all of them touch it at the same step (the dual-arm
   suction pads: the object is caught when both pads touch it).
 
+Two joints: ``"weld"`` (the authors' prototype) holds the object's pose in the pad's frame;
+``"ball"`` (MuJoCo's connect equality) holds only the pad's centre on the object, which may turn
+about it, as a suction cup's lip gives.
+
 :attr:`WeldGrasp.touching` and :attr:`WeldGrasp.held` (batch, pads) are the flags tasks observe;
 both come from the simulation's contact sensors, not from distances.
 """
@@ -23,15 +27,30 @@ import numpy as np
 from unn_rl.envs.physics import BatchedPhysics
 
 RULES = ("each", "all")
+JOINTS = {"weld": mujoco.mjtEq.mjEQ_WELD, "ball": mujoco.mjtEq.mjEQ_CONNECT}
+
+
+def _point_in_frame(pos: np.ndarray, quat: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """A world point in the frame at ``pos``, ``quat``."""
+    inverse, rotated = np.empty(4), np.empty(3)
+    mujoco.mju_negQuat(inverse, quat)
+    mujoco.mju_rotVecQuat(rotated, point - pos, inverse)
+    return rotated
+
+
+def _point_in_world(pos: np.ndarray, quat: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """A point of the frame at ``pos``, ``quat`` in the world."""
+    rotated = np.empty(3)
+    mujoco.mju_rotVecQuat(rotated, point, quat)
+    return pos + rotated
 
 
 def _relative_pose(pos1: np.ndarray, quat1: np.ndarray, pos2: np.ndarray, quat2: np.ndarray) -> np.ndarray:
     """Pose of frame 2 in frame 1, as MuJoCo's weld ``relpose``: position (3) then quaternion (4)."""
-    inverse, rotated, relative = np.empty(4), np.empty(3), np.empty(4)
+    inverse, relative = np.empty(4), np.empty(4)
     mujoco.mju_negQuat(inverse, quat1)
-    mujoco.mju_rotVecQuat(rotated, pos2 - pos1, inverse)
     mujoco.mju_mulQuat(relative, inverse, quat2)
-    return np.concatenate([rotated, relative])
+    return np.concatenate([_point_in_frame(pos1, quat1, pos2), relative])
 
 
 class WeldGrasp:
@@ -42,14 +61,18 @@ class WeldGrasp:
         target: the object's body name.
         rule: ``"each"`` or ``"all"`` (see the module docstring).
         solref: the welds' constraint time constant and damping ratio (MuJoCo ``solref``).
+        joint: ``"weld"`` or ``"ball"`` (see the module docstring).
     """
 
-    def __init__(self, pads: Sequence[str], target: str, rule: str = "each", solref: Sequence[float] = (0.02, 1.0)):
+    def __init__(self, pads: Sequence[str], target: str, rule: str = "each", solref: Sequence[float] = (0.02, 1.0),
+                 joint: str = "weld"):
         if rule not in RULES:
             raise ValueError(f"grasp rule {rule!r} is not one of {RULES}")
+        if joint not in JOINTS:
+            raise ValueError(f"grasp joint {joint!r} is not one of {tuple(JOINTS)}")
         if not pads:
             raise ValueError("a grasp needs at least one pad")
-        self.pads, self.target, self.rule, self.solref = list(pads), target, rule, list(solref)
+        self.pads, self.target, self.rule, self.solref, self.joint = list(pads), target, rule, list(solref), joint
 
     def _sensor(self, pad: str) -> str:
         return f"touch/{pad}"
@@ -66,7 +89,7 @@ class WeldGrasp:
             arena.add_sensor(name=self._sensor(pad), type=mujoco.mjtSensor.mjSENS_CONTACT,
                              objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=pad, reftype=mujoco.mjtObj.mjOBJ_BODY,
                              refname=self.target, intprm=[1, 0, 1])
-            arena.add_equality(name=self._weld(pad), type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
+            arena.add_equality(name=self._weld(pad), type=JOINTS[self.joint], objtype=mujoco.mjtObj.mjOBJ_BODY,
                                name1=geom.parent.name, name2=self.target, active=False, solref=self.solref)
 
     def bind(self, model: mujoco.MjModel, batch_size: int) -> None:
@@ -74,6 +97,7 @@ class WeldGrasp:
         self._sensors = np.array([model.sensor_adr[model.sensor(self._sensor(p)).id] for p in self.pads])
         self._welds = [model.equality(self._weld(p)).id for p in self.pads]
         self._pad_bodies = [model.geom_bodyid[model.geom(p).id] for p in self.pads]
+        self._pad_centres = [model.geom_pos[model.geom(p).id].copy() for p in self.pads]
         self._target_body = model.body(self.target).id
         self.touching = np.zeros((batch_size, len(self.pads)), dtype=bool)
         self.held = np.zeros((batch_size, len(self.pads)), dtype=bool)
@@ -95,7 +119,12 @@ class WeldGrasp:
         for row, index in enumerate(ids):
             for k in np.flatnonzero(new[index]):
                 data = physics.model.eq_data[self._welds[k]].copy()
-                data[:3] = 0.0  # the weld point is the object's origin
-                data[3:10] = _relative_pose(pos[row, k], quat[row, k], pos[row, -1], quat[row, -1])
+                if self.joint == "weld":
+                    data[:3] = 0.0  # the weld point is the object's origin
+                    data[3:10] = _relative_pose(pos[row, k], quat[row, k], pos[row, -1], quat[row, -1])
+                else:  # the pad's centre, in the pad's frame and in the object's
+                    data[:3] = self._pad_centres[k]
+                    data[3:6] = _point_in_frame(pos[row, -1], quat[row, -1],
+                                                _point_in_world(pos[row, k], quat[row, k], self._pad_centres[k]))
                 physics.set_equality(index, self._welds[k], True, data)
         self.held |= new

@@ -13,6 +13,7 @@ from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.cooperative_plank import CooperativeMovePlank, DualArmRaisePlank
 from unn_rl.envs.tasks.raise_plank import RaisePlank
 from unn_rl.envs.unn_env import INFO, UNNEnv
+from unn_rl.modules.rotations import quat_to_matrix
 from unn_rl.recovery import TRACKING, make_residual_reward
 
 # Every robot that fits a plank task's limbs (arms and the HCL effector), in every pairing.
@@ -58,11 +59,14 @@ GRASPS = [(RaisePlank, {"arm": "kuka"}, "raised"), (RaisePlank, {"arm": "generic
           (CooperativeMovePlank, {"left": "hcl", "right": "hcl"}, "near_goal"),
           (DualArmRaisePlank, {"left": "kuka", "right": "kuka"}, "near_goal"),
           (DualArmRaisePlank, {"left": "hcl", "right": "hcl"}, "near_goal")]
+GRASPS = [(*grasp, "weld") for grasp in GRASPS]
+GRASPS += [(CooperativeMovePlank, {"left": "generic3", "right": "generic2"}, "near_goal", "ball"),
+           (DualArmRaisePlank, {"left": "kuka", "right": "kuka"}, "near_goal", "ball")]
 
 
-@pytest.mark.parametrize("task, robots, metric", GRASPS, ids=[_name(t, r) for t, r, _ in GRASPS])
-def test_scripted_trajectory_picks_up_and_lifts_the_plank(task, robots, metric):
-    env = UNNEnv(_task(task, robots), batch_size=4, seed=3)
+@pytest.mark.parametrize("task, robots, metric, joint", GRASPS, ids=[f"{_name(t, r)}-{j}" for t, r, _, j in GRASPS])
+def test_scripted_trajectory_picks_up_and_lifts_the_plank(task, robots, metric, joint):
+    env = UNNEnv(_task(task, robots, grasp_joint=joint), batch_size=4, seed=3)
     start = env.task.plank_start[2]
     goal = env.task.target_height if isinstance(env.task, RaisePlank) else env.task.goal.numpy()
     lift = [0.0, 0.0, 0.3] if isinstance(env.task, RaisePlank) else goal - env.task.plank_start
@@ -95,6 +99,50 @@ def test_weld_switches_on_where_the_pad_touches_without_moving_the_plank():
     # The next episode starts released, on the support.
     env.task.initialize_episodes(env.physics, np.array([0]), [np.random.default_rng(0)])
     assert not env.task.grasp.held[0].any() and env.physics.eq_active[0].sum() == 0
+    env.close()
+
+
+def _turn(rot_from: torch.Tensor, rot_to: torch.Tensor) -> torch.Tensor:
+    """The angle (rad) of the rotation from one orientation (batch, 3, 3) to another."""
+    trace = (rot_to @ rot_from.transpose(-1, -2)).diagonal(dim1=-2, dim2=-1).sum(-1)
+    return torch.arccos(((trace - 1) / 2).clamp(-1, 1))
+
+
+@pytest.mark.parametrize("joint", ["weld", "ball"])
+def test_ball_grasps_hold_the_pads_centres_and_let_the_pads_turn_on_the_plank(joint):
+    """Two HCL pads holding the cooperative plank yaw in place at 1 rad/s for 0.5 s: welded, they
+    turn the plank; on ball joints the plank stays, and each pad's centre stays where it met it."""
+    env = UNNEnv(_task(CooperativeMovePlank, {"left": "hcl", "right": "hcl"}, grasp_joint=joint), batch_size=2, seed=0)
+    policy = ScriptedGrasp(env, _grasp_points, [0.0, 0.0, 0.2], face_down=False)
+    td = env.reset()
+    for _ in range(200):
+        td = env.step(policy(td))["next"]
+    assert env.task.grasp.held.all()
+
+    def poses():
+        centre, quat = env.task.plank_pose(env.physics)
+        plank_rot = quat_to_matrix(quat)
+        pads = env.task.effectors(env.physics)
+        grips = [(plank_rot.transpose(-1, -2) @ (pos - centre)[..., None])[..., 0] for pos, _ in pads]
+        return [rot.clone() for _, rot in pads], plank_rot, grips
+
+    pad_rots, plank_rot, grips = poses()
+    yaw = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 1.0 / keys.COMMAND_ANGULAR_SCALE]]).expand(2, 6)
+    for _ in range(round(env.control_rate / 2)):
+        for limb in env.limbs:
+            td[keys.action(limb.name)] = yaw.clone()
+        td = env.step(td)["next"]
+    pad_rots_end, plank_rot_end, grips_end = poses()
+    pad_turns = [_turn(a, b) for a, b in zip(pad_rots, pad_rots_end)]
+    plank_turn = _turn(plank_rot, plank_rot_end)
+    print(f"{joint}: the pads turned {[t.tolist() for t in pad_turns]} rad, the plank {plank_turn.tolist()}, "
+          f"the grips moved {[(b - a).norm(dim=-1).tolist() for a, b in zip(grips, grips_end)]} m")
+    assert all((turn > 0.2).all() for turn in pad_turns)
+    if joint == "weld":
+        assert (plank_turn > 0.1).all()
+    else:
+        assert (plank_turn < 0.05).all()
+        assert all(((b - a).norm(dim=-1) < 0.01).all() for a, b in zip(grips, grips_end))
     env.close()
 
 

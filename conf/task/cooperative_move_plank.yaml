@@ -18,3 +18,4 @@ start_yaw: 10.0
 bases: {left: [0.0, 0.45, 0.0], right: [0.0, -0.45, 0.0]}
 ready: {left: [0.3, 0.4, 0.7], right: [0.3, -0.4, 0.7]}
 pad_size: [0.06, 0.05]        # m, suction cylinder radius and half height
+grasp_joint: weld            # weld (the authors' prototype) or ball (the object may turn about the pad's centre)

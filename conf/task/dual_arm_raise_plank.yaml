@@ -18,3 +18,4 @@ bases: {left: [0.0, 0.25, 0.1], right: [0.0, -0.25, 0.1]}   # on the torso's top
 ready: {left: [0.3, 0.25, 0.8], right: [0.3, -0.25, 0.8]}
 pad_size: [0.06, 0.05]
 torso_size: [0.1, 0.35, 0.05]  # m, half-sizes of the torso box the arms stand on
+grasp_joint: weld            # weld (the authors' prototype) or ball (the object may turn about the pad's centre)

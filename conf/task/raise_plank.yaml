@@ -15,3 +15,4 @@ start_yaw: 15.0               # degrees, largest random yaw of the plank's start
 bases: {arm: [0.0, 0.0, 0.0]}     # m, each limb's robot base
 ready: {arm: [0.3, 0.0, 0.7]}     # m, each limb's effector start (arms by IK; HCL placed there)
 pad_size: [0.06, 0.06, 0.05]  # m, gripper box half-sizes; must enclose the last link's end
+grasp_joint: weld            # weld (the authors' prototype) or ball (the object may turn about the pad's centre)

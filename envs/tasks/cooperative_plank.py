@@ -56,7 +56,7 @@ class CooperativeMovePlank(PlankTask):
         goal_radius: the ``near_goal`` metric counts steps with the plank centre this close (m).
         min_goal_distance: floor of ``D_t`` in the ``carry`` term (m).
         target_points: limb name to its target point in the plank's frame (m).
-        **plank: the plank, support and robot placement (see :class:`PlankTask`).
+        **plank: the plank, support, robot placement and grasp joint (see :class:`PlankTask`).
     """
 
     name = "cooperative_move_plank"
@@ -86,11 +86,12 @@ class CooperativeMovePlank(PlankTask):
         bases: Mapping[str, Sequence[float]] | None = None,
         ready: Mapping[str, Sequence[float]] | None = None,
         pad_size: Sequence[float] = (0.06, 0.05),
+        grasp_joint: str = "weld",
     ):
         super().__init__(robots, reward_weights or {"approach": 1.0, "carry": 0.05}, time_limit, plank_size, plank_mass,
                          support_pos, support_size, start_offset, start_yaw,
                          bases or {"left": (0.0, 0.45, 0.0), "right": (0.0, -0.45, 0.0)},
-                         ready or {"left": (0.3, 0.4, 0.7), "right": (0.3, -0.4, 0.7)}, pad_size)
+                         ready or {"left": (0.3, 0.4, 0.7), "right": (0.3, -0.4, 0.7)}, pad_size, grasp_joint)
         self.goal = torch.tensor(goal, dtype=torch.float64)
         if self.goal.shape != (3,):
             raise ValueError(f"goal needs 3 values, got {list(goal)}")
@@ -159,6 +160,7 @@ class DualArmRaisePlank(CooperativeMovePlank):
         ready: Mapping[str, Sequence[float]] | None = None,
         pad_size: Sequence[float] = (0.06, 0.05),
         torso_size: Sequence[float] = (0.1, 0.35, 0.05),
+        grasp_joint: str = "weld",
     ):
         thickness = plank_size[2]
         super().__init__(
@@ -166,7 +168,7 @@ class DualArmRaisePlank(CooperativeMovePlank):
             target_points or {"left": (0.0, 0.2, thickness), "right": (0.0, -0.2, thickness)},
             plank_size, plank_mass, support_pos, support_size, start_offset, start_yaw,
             bases or {"left": (0.0, 0.25, 2 * torso_size[2]), "right": (0.0, -0.25, 2 * torso_size[2])},
-            ready or {"left": (0.3, 0.25, 0.8), "right": (0.3, -0.25, 0.8)}, pad_size,
+            ready or {"left": (0.3, 0.25, 0.8), "right": (0.3, -0.25, 0.8)}, pad_size, grasp_joint,
         )
         self.torso_size = np.asarray(torso_size, dtype=np.float64)
 

@@ -60,6 +60,7 @@ class PlankTask(Task):
         pad_size: the pads' half-sizes (m): a box's three, or a cylinder's radius and half height; the
             pad is centred on the effector point and must enclose the end of the robot's last link
             (larger than its radius), or the link, not the pad, would touch the plank.
+        grasp_joint: how a pad holds the plank, ``"weld"`` or ``"ball"`` (see :mod:`unn_rl.envs.grasp`).
     """
 
     #: the tool every robot holds, and how the pads grasp (see :mod:`unn_rl.envs.grasp`).
@@ -80,6 +81,7 @@ class PlankTask(Task):
         bases: Mapping[str, Sequence[float]],
         ready: Mapping[str, Sequence[float]],
         pad_size: Sequence[float],
+        grasp_joint: str = "weld",
     ):
         self.pad_size = tuple(float(x) for x in pad_size)
         robots = {name: config.with_tool(self.pad, self.pad_size) for name, config in robots.items()}
@@ -95,6 +97,7 @@ class PlankTask(Task):
                 raise ValueError(f"{name} must give a position for each limb {sorted(self.limb_kinds)}, got {sorted(table)}")
         self.bases = {limb: _vector(pos, 3, f"bases.{limb}") for limb, pos in bases.items()}
         self.ready = {limb: _vector(pos, 3, f"ready.{limb}") for limb, pos in ready.items()}
+        self.grasp_joint = grasp_joint
 
     @property
     def plank_start(self) -> np.ndarray:
@@ -127,7 +130,8 @@ class PlankTask(Task):
         for limb, config in self.robots.items():
             pos = self.ready[limb] if config.kind == "virtual" else self.bases[limb]
             robots[limb] = attach_robot(arena, config, f"{limb}/", pos=tuple(pos))
-        self.grasp = WeldGrasp([robot.name(self.pad) for robot in robots.values()], PLANK, self.grasp_rule)
+        self.grasp = WeldGrasp([robot.name(self.pad) for robot in robots.values()], PLANK, self.grasp_rule,
+                               joint=self.grasp_joint)
         self.grasp.add_to(arena)
         return robots
 

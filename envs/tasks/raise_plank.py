@@ -39,7 +39,7 @@ class RaisePlank(PlankTask):
         target_height: the desired plank height ``h_d`` (m).
         height_scale: distance (m) over which the ``raise`` term falls by 1/e.
         height_threshold: the ``raised`` metric counts steps with the plank above this height (m).
-        **plank: the plank, support and robot placement (see :class:`PlankTask`).
+        **plank: the plank, support, robot placement and grasp joint (see :class:`PlankTask`).
     """
 
     name = "raise_plank"
@@ -68,10 +68,11 @@ class RaisePlank(PlankTask):
         bases: Mapping[str, Sequence[float]] | None = None,
         ready: Mapping[str, Sequence[float]] | None = None,
         pad_size: Sequence[float] = (0.06, 0.06, 0.05),
+        grasp_joint: str = "weld",
     ):
         super().__init__(robots, reward_weights or {"approach": 1.0, "raise": 1.0}, time_limit, plank_size, plank_mass,
                          support_pos, support_size, start_offset, start_yaw, bases or {LIMB: (0.0, 0.0, 0.0)},
-                         ready or {LIMB: (0.3, 0.0, 0.7)}, pad_size)
+                         ready or {LIMB: (0.3, 0.0, 0.7)}, pad_size, grasp_joint)
         if height_scale <= 0:
             raise ValueError(f"height_scale must be positive, got {height_scale}")
         self.target_height, self.height_scale, self.height_threshold = target_height, height_scale, height_threshold
