@@ -246,3 +246,5 @@ def test_bad_plank_settings_are_refused():
         UNNEnv(_task(RaisePlank, {"arm": "kuka"}, ready={"arm": (3.0, 0.0, 0.7)}), batch_size=1)
     with pytest.raises(ValueError, match="plank_size needs 3 values"):
         _task(RaisePlank, {"arm": "kuka"}, plank_size=(0.1, 0.2))
+    with pytest.raises(ValueError, match=r"grasp joint 'hinge' is not one of \('weld', 'ball'\)"):
+        UNNEnv(_task(RaisePlank, {"arm": "kuka"}, grasp_joint="hinge"), batch_size=1)
