@@ -13,7 +13,7 @@ from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.cooperative_plank import CooperativeMovePlank, DualArmRaisePlank
 from unn_rl.envs.tasks.raise_plank import RaisePlank
 from unn_rl.envs.unn_env import INFO, UNNEnv
-from unn_rl.modules.rotations import quat_to_matrix
+from unn_rl.modules.rotations import matrix_to_rotvec, quat_to_matrix
 from unn_rl.recovery import TRACKING, make_residual_reward
 
 # Every robot that fits a plank task's limbs (arms and the HCL effector), in every pairing.
@@ -104,8 +104,7 @@ def test_weld_switches_on_where_the_pad_touches_without_moving_the_plank():
 
 def _turn(rot_from: torch.Tensor, rot_to: torch.Tensor) -> torch.Tensor:
     """The angle (rad) of the rotation from one orientation (batch, 3, 3) to another."""
-    trace = (rot_to @ rot_from.transpose(-1, -2)).diagonal(dim1=-2, dim2=-1).sum(-1)
-    return torch.arccos(((trace - 1) / 2).clamp(-1, 1))
+    return matrix_to_rotvec(rot_to @ rot_from.transpose(-1, -2)).norm(dim=-1)
 
 
 @pytest.mark.parametrize("joint", ["weld", "ball"])
