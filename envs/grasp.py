@@ -60,7 +60,7 @@ class WeldGrasp:
         pads: the compiled names of the pad geoms.
         target: the object's body name.
         rule: ``"each"`` or ``"all"`` (see the module docstring).
-        solref: the welds' constraint time constant and damping ratio (MuJoCo ``solref``).
+        solref: the holds' constraint time constant and damping ratio (MuJoCo ``solref``).
         joint: ``"weld"`` or ``"ball"`` (see the module docstring).
     """
 
@@ -77,11 +77,11 @@ class WeldGrasp:
     def _sensor(self, pad: str) -> str:
         return f"touch/{pad}"
 
-    def _weld(self, pad: str) -> str:
+    def _hold(self, pad: str) -> str:
         return f"grasp/{pad}"
 
     def add_to(self, arena: mujoco.MjSpec) -> None:
-        """Adds a contact sensor and an inactive weld per pad to an arena holding the pads and the object."""
+        """Adds a contact sensor and an inactive hold (weld or ball joint) per pad to an arena holding the pads and the object."""
         for pad in self.pads:
             geom = arena.geom(pad)
             if geom is None:
@@ -89,13 +89,13 @@ class WeldGrasp:
             arena.add_sensor(name=self._sensor(pad), type=mujoco.mjtSensor.mjSENS_CONTACT,
                              objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=pad, reftype=mujoco.mjtObj.mjOBJ_BODY,
                              refname=self.target, intprm=[1, 0, 1])
-            arena.add_equality(name=self._weld(pad), type=JOINTS[self.joint], objtype=mujoco.mjtObj.mjOBJ_BODY,
+            arena.add_equality(name=self._hold(pad), type=JOINTS[self.joint], objtype=mujoco.mjtObj.mjOBJ_BODY,
                                name1=geom.parent.name, name2=self.target, active=False, solref=self.solref)
 
     def bind(self, model: mujoco.MjModel, batch_size: int) -> None:
-        """Looks up the sensors and welds in the compiled model and allocates the flags."""
+        """Looks up the sensors and holds in the compiled model and allocates the flags."""
         self._sensors = np.array([model.sensor_adr[model.sensor(self._sensor(p)).id] for p in self.pads])
-        self._welds = [model.equality(self._weld(p)).id for p in self.pads]
+        self._holds = [model.equality(self._hold(p)).id for p in self.pads]
         self._pad_bodies = [model.geom_bodyid[model.geom(p).id] for p in self.pads]
         self._pad_centres = [model.geom_pos[model.geom(p).id].copy() for p in self.pads]
         self._target_body = model.body(self.target).id
@@ -103,12 +103,12 @@ class WeldGrasp:
         self.held = np.zeros((batch_size, len(self.pads)), dtype=bool)
 
     def reset(self, ids: np.ndarray) -> None:
-        """Forgets the grasps of simulations ``ids`` (their welds are switched off by the physics reset)."""
+        """Forgets the grasps of simulations ``ids`` (their holds are switched off by the physics reset)."""
         self.touching[ids] = False
         self.held[ids] = False
 
     def update(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
-        """Reads the step's contacts and switches on the welds the rule grants."""
+        """Reads the step's contacts and switches on the holds the rule grants."""
         self.touching = (sensordata[:, :, self._sensors] > 0).any(axis=1)
         grant = self.touching if self.rule == "each" else self.touching.all(axis=1, keepdims=True) & self.touching
         new = grant & ~self.held
@@ -118,7 +118,7 @@ class WeldGrasp:
         pos, quat = physics.body_poses(ids, [*self._pad_bodies, self._target_body])
         for row, index in enumerate(ids):
             for k in np.flatnonzero(new[index]):
-                data = physics.model.eq_data[self._welds[k]].copy()
+                data = physics.model.eq_data[self._holds[k]].copy()
                 if self.joint == "weld":
                     data[:3] = 0.0  # the weld point is the object's origin
                     data[3:10] = _relative_pose(pos[row, k], quat[row, k], pos[row, -1], quat[row, -1])
@@ -126,5 +126,5 @@ class WeldGrasp:
                     data[:3] = self._pad_centres[k]
                     data[3:6] = _point_in_frame(pos[row, -1], quat[row, -1],
                                                 _point_in_world(pos[row, k], quat[row, k], self._pad_centres[k]))
-                physics.set_equality(index, self._welds[k], True, data)
+                physics.set_equality(index, self._holds[k], True, data)
         self.held |= new
