@@ -13,6 +13,11 @@ task:
   # within the budget (a grasp and a lift take well under 250 steps); test episodes have the
   # paper's length (eval.time_limit), and the table's metric counts steps over all of it.
   time_limit: 250
+  # Each pad holds the plank by a ball joint at its centre, so the plank may turn about it: through
+  # a weld the plank turns with whatever its pad does, and Generic-2's four joints cannot turn a pad
+  # as Generic-3's six do. The UNN's zero-shot transfer to G3-G2 kept 56% of its original with welds
+  # (six seeds), 108% with ball joints (seeds 0-2; results/cooperative_plank/README.md).
+  grasp_joint: ball
 env:
   batch_size: 256
 ppo:
