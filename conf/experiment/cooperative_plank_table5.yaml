@@ -25,8 +25,8 @@ ppo:
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
-  # Exploration noise correlated over 0.5 s (unn_rl/exploration.py): with white noise the UNN's
-  # zero-shot transfer to G3-G2 kept 40% of its original, with this 64%
+  # Exploration noise correlated over 0.5 s (unn_rl/exploration.py): with welded pads and white
+  # noise the UNN's zero-shot transfer to G3-G2 kept 40% of its original, with this 64%
   # (results/cooperative_plank/README.md).
   noise_time_constant_s: 0.5
 eval:
