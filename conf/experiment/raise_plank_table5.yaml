@@ -16,7 +16,10 @@ task:
 env:
   batch_size: 256
 ppo:
-  total_frames: 327680        # 20 batches of 16384 frames per original run (the paper: millions)
+  # 300 batches of 16384 frames per original run (the paper: millions): at 327,680 frames the
+  # UNN original did not raise the plank above the threshold in any test step, at 4,915,200 it
+  # did in 966 of 1,000 (results/raise_plank/README.md, "Five times the budget").
+  total_frames: 4915200
   frames_per_batch: 16384
   minibatch_size: 4096
   epochs: 4
