@@ -67,6 +67,28 @@ def test_observation_matches_mujoco_and_distance_is_displacement(planar):
     env.close()
 
 
+@pytest.mark.parametrize("planar", [False, True])
+def test_observe_tilt_appends_the_vertical_in_the_pelvis_frame(planar):
+    plain, tilted = (_env("leg_type1", "leg_type2", batch_size=2, planar=planar, observe_tilt=t) for t in (False, True))
+    assert tilted.observation_spec[keys.TASK_OBS].shape[-1] == 14
+    generator = torch.Generator().manual_seed(0)
+    td_plain, td_tilted = plain.reset(), tilted.reset()
+    for _ in range(15):
+        for limb in plain.limbs:
+            action = torch.rand(2, limb.action_dim, generator=generator) * 2 - 1
+            td_plain[limb.name, keys.ACTION], td_tilted[limb.name, keys.ACTION] = action, action.clone()
+        td_plain, td_tilted = plain.step(td_plain)["next"], tilted.step(td_tilted)["next"]
+    obs = td_tilted[keys.TASK_OBS][0].double().numpy()
+    torch.testing.assert_close(td_tilted[keys.TASK_OBS][..., :11], td_plain[keys.TASK_OBS])  # the same episode
+    data = tilted.physics.data_for(0)
+    pelvis_rot = data.xmat[tilted.model.body(PELVIS).id].reshape(3, 3)
+    np.testing.assert_allclose(obs[11:], pelvis_rot.T @ [0.0, 0.0, 1.0], atol=1e-5)
+    assert abs(obs[11]) > 1e-3  # the random actions tipped the pelvis: the test sees a tilt
+    check_env_specs(tilted)  # after the episode: it draws from the env's generators
+    plain.close()
+    tilted.close()
+
+
 @pytest.mark.parametrize("unit", [1.0, 0.1])
 def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
     env = _env("leg_type1", "leg_type1", batch_size=1, length_unit=unit)

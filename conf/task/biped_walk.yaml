@@ -18,3 +18,4 @@ sole_size: [0.07, 0.035, 0.008]  # m, half length, width, thickness of each flat
 planar: false                 # true: the pelvis moves only in the sagittal x-z plane and pitches (no lateral balance)
 length_unit: 1.0              # m: the reward's unit of length (0.1: the authors' Unity scale, about 10x ours)
 orientation_home: stance      # feet's orientation encoded from the stance (sole level); straight: from the straight leg
+observe_tilt: false           # true: the task observation also gives the pelvis's tilt (the world's vertical in its frame, 14-D)

@@ -22,7 +22,9 @@ module; from the stance both report zero.
 
 Task observation (11-D, world frame, paper 3.6): pelvis position relative to the centre of mass
 (3), pelvis linear velocity (3), pelvis angular velocity (3), pelvis height above the floor (1),
-pelvis lateral offset from the platform's axis (1).
+pelvis lateral offset from the platform's axis (1). With ``observe_tilt``, 14-D: then the world's
+vertical in the pelvis frame (3), the pelvis's tilt, which the 11 values lack: without it a task
+module reads the tilt from the feet's orientations, which depend on the leg.
 
 Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0), ``lateral`` = exp(-|P_l|), ``height`` =
 exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit`` metres (1: in
@@ -109,6 +111,8 @@ class BipedWalk(Task):
         orientation_home: ``"stance"``: each foot's orientation is encoded from its stance, where
             its sole is level; ``"straight"``: from the straight leg (the robot as built, as
             before this option).
+        observe_tilt: append the world's vertical in the pelvis frame (3) to the task
+            observation (14-D); False: the paper's 11-D observation.
     """
 
     name = "biped_walk"
@@ -137,6 +141,7 @@ class BipedWalk(Task):
         length_unit: float = 1.0,
         planar: bool = False,
         orientation_home: str = "stance",
+        observe_tilt: bool = False,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -159,6 +164,8 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk orientation_home must be one of {ORIENTATION_HOMES}, got {orientation_home!r}")
         self.length_unit, self.fall_tilt, self.planar = length_unit, fall_tilt, planar
         self.orientation_home = orientation_home
+        self.observe_tilt = observe_tilt
+        self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0)
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
@@ -264,7 +271,10 @@ class BipedWalk(Task):
     def task_observation(self, physics: BatchedPhysics) -> torch.Tensor:
         pos, rot, vel, angvel = self.pelvis(physics)
         com = self.centre_of_mass(physics, rot)
-        return torch.from_numpy(np.concatenate([-com, vel, angvel, pos[:, 2:3], pos[:, 1:2]], axis=1))
+        parts = [-com, vel, angvel, pos[:, 2:3], pos[:, 1:2]]
+        if self.observe_tilt:
+            parts.append(rot[:, 2, :])  # the world's z axis in the pelvis frame: row 2 of R
+        return torch.from_numpy(np.concatenate(parts, axis=1))
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         pos, _, vel, _ = self.pelvis(physics)
