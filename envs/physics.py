@@ -56,7 +56,13 @@ class BatchedPhysics:
         self.nstate = mujoco.mj_stateSize(model, _FULL)
         self._qpos_slice = _state_slice(model, mujoco.mjtState.mjSTATE_QPOS)
         self._qvel_slice = _state_slice(model, mujoco.mjtState.mjSTATE_QVEL)
-        self._act_slice = _state_slice(model, mujoco.mjtState.mjSTATE_ACT)
+        act = _state_slice(model, mujoco.mjtState.mjSTATE_ACT)
+        # Integrated-velocity servos hold their target in the activation: a reset puts it at the
+        # joint's new position, or the servo would pull the joint back to the home target.
+        servos = [i for i in range(model.nu) if model.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_INTEGRATOR
+                  and model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_JOINT]
+        self._target_columns = np.array([act.start + model.actuator_actadr[i] for i in servos], dtype=int)
+        self._target_qpos = np.array([model.jnt_qposadr[model.actuator_trnid[i, 0]] for i in servos], dtype=int)
         self._time_slice = _state_slice(model, mujoco.mjtState.mjSTATE_TIME)
         home = mujoco.MjData(model)
         self._home_state = np.empty(self.nstate)
@@ -127,6 +133,8 @@ class BatchedPhysics:
         self.eq_active[ids] = self.model.eq_active0
         if qpos is not None:
             self.state[ids, self._qpos_slice] = qpos
+            if len(self._target_columns):
+                self.state[np.ix_(ids, self._target_columns)] = np.asarray(qpos)[:, self._target_qpos]
         if qvel is not None:
             self.state[ids, self._qvel_slice] = qvel
 

@@ -82,7 +82,11 @@ def _add_actuators(spec: mujoco.MjSpec, cfg: RobotConfig) -> None:
             name = f"{joint.name}_v{k}" if ndof > 1 else f"{joint.name}_v"
             act = spec.add_actuator(name=name, target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
             act.gear = gear.tolist()
-            act.set_to_velocity(kv=act_cfg.angular_kv if k >= first_rotation else act_cfg.kv)
+            if act_cfg.type == "intvelocity":
+                # The target's range is the joint's, so a command past a limit does not wind it up.
+                act.set_to_intvelocity(kp=act_cfg.kp, kv=act_cfg.kv, inheritrange=1.0)
+            else:
+                act.set_to_velocity(kv=act_cfg.angular_kv if k >= first_rotation else act_cfg.kv)
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.ctrlrange = [-joint.max_velocity, joint.max_velocity]
             act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE

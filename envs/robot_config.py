@@ -26,7 +26,7 @@ JOINT_TYPES = ("hinge", "slide", "ball", "free")
 # Joints that turn about any axis: they take no axis, no range, and several DoF.
 JOINT_DOF = {"ball": 3, "free": 6}
 EFFECTOR_TYPES = ("paddle", "gripper", "suction", "foot", "point", "none")
-ACTUATION_TYPES = ("velocity",)
+ACTUATION_TYPES = ("velocity", "intvelocity")
 
 
 class RobotConfigError(ValueError):
@@ -69,7 +69,13 @@ class EffectorConfig:
 
 @dataclasses.dataclass(frozen=True)
 class ActuationConfig:
-    """How joint commands reach the simulation: velocity servos with a gain and force limit.
+    """How joint commands reach the simulation: servos on joint velocity, with a force limit.
+
+    ``velocity``: a velocity servo, force ``kv * (command - joint velocity)``. ``intvelocity``:
+    MuJoCo's integrated-velocity servo, a position servo whose target moves at the commanded
+    velocity within the joint's range, force ``kp * (target - joint position) - kv * joint
+    velocity``; a zero command holds the joint where it is under load instead of letting it
+    yield at ``load / kv`` (the authors' legs were position-target drives with a rate limit).
 
     ``angular_kv`` is the gain of the servos on a free or ball joint's rotational DoFs (``kv``
     unless given): a virtual effector's body is light in translation but its rotational inertia
@@ -82,6 +88,7 @@ class ActuationConfig:
     force_limit: float
     gravity_compensation: bool
     angular_kv: float
+    kp: float | None = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -224,10 +231,19 @@ def parse_robot_config(data: Any, source: str) -> RobotConfig:
 
     actuation_data = r.mapping(r.get(data, "actuation", ""), "actuation")
     r.check_keys(actuation_data, "actuation.",
-                 {"type", "kv", "angular_kv", "force_limit", "max_velocity", "gravity_compensation"})
+                 {"type", "kv", "kp", "angular_kv", "force_limit", "max_velocity", "gravity_compensation"})
     kv = r.number(r.get(actuation_data, "kv", "actuation."), "actuation.kv", positive=True)
+    actuation_type = r.choice(r.get(actuation_data, "type", "actuation.", "velocity"), "actuation.type", ACTUATION_TYPES)
+    kp = actuation_data.get("kp")
+    if actuation_type == "intvelocity":
+        if kp is None:
+            raise r.fail("actuation.kp", "actuation.type 'intvelocity' needs a position gain kp (N m/rad or N/m)")
+        kp = r.number(kp, "actuation.kp", positive=True)
+    elif kp is not None:
+        raise r.fail("actuation.kp", f"a position gain is for actuation.type 'intvelocity', not {actuation_type!r}")
     actuation = ActuationConfig(
-        type=r.choice(r.get(actuation_data, "type", "actuation.", "velocity"), "actuation.type", ACTUATION_TYPES),
+        type=actuation_type,
+        kp=kp,
         kv=kv,
         force_limit=r.number(r.get(actuation_data, "force_limit", "actuation."), "actuation.force_limit", positive=True),
         gravity_compensation=bool(r.get(actuation_data, "gravity_compensation", "actuation.", True)),
@@ -263,6 +279,10 @@ def parse_robot_config(data: Any, source: str) -> RobotConfig:
         )
     if not any(j for *_, joints in raw_links for j in joints):
         raise r.fail("links", "the robot has no joint")
+    unranged = next((j.name for *_, js in raw_links for j in js if j.range is None), None)
+    if actuation.type == "intvelocity" and unranged is not None:
+        raise r.fail("actuation.type", f"'intvelocity' servos keep their targets inside the joint ranges, "
+                                       f"and joint {unranged!r} has none; use 'velocity' for this robot")
 
     effector_data = r.mapping(r.get(data, "effector", ""), "effector")
     r.check_keys(effector_data, "effector.", {"type", "offset", "size"})

@@ -1,5 +1,6 @@
 """Biped Walk: specs and random episodes for each leg pairing, the task observation against
 MuJoCo's own centre of mass, the distance metric, and the UNN on the shipped leg modules."""
+import dataclasses
 from pathlib import Path
 
 import mujoco
@@ -126,6 +127,29 @@ def test_a_tilted_pelvis_ends_the_episode_only_past_fall_tilt(planar):
     assert env.task.terminated(env.physics).tolist() == [False, False, True]
     env.task.fall_tilt = None
     assert not env.task.terminated(env.physics).any()
+    env.close()
+
+
+def test_integrated_velocity_legs_start_their_servo_targets_at_the_stance():
+    def servoed(name):
+        config = load_robot_config(name)
+        actuation = dataclasses.replace(config.actuation, type="intvelocity", kp=200.0, kv=5.0)
+        return dataclasses.replace(config, actuation=actuation)
+
+    env = UNNEnv(BipedWalk({"left": servoed("leg_type1"), "right": servoed("leg_type2")}, planar=True),
+                 batch_size=3, nthread=1)
+    td = env.reset()
+    joints_qpos = env.model.jnt_qposadr[env.model.actuator_trnid[:, 0]]
+    targets = [env.physics.data_for(i).act.copy() for i in range(3)]
+    for i, target in enumerate(targets):
+        np.testing.assert_allclose(target, env.physics.qpos[i, joints_qpos])  # not the model's home
+    for _ in range(20):  # zero commands: the targets stay, the biped stands
+        for limb in env.limbs:
+            td[limb.name, keys.ACTION] = torch.zeros(3, limb.action_dim)
+        td = env.step(td)["next"]
+    assert not td[keys.DONE].any()
+    for i, target in enumerate(targets):
+        np.testing.assert_allclose(env.physics.data_for(i).act, target)
     env.close()
 
 

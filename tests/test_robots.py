@@ -66,6 +66,28 @@ def test_velocity_servo_tracks_command(name):
     np.testing.assert_allclose(data.qvel, 0.3, rtol=0.05)
 
 
+def test_integrated_velocity_servo_moves_its_target_and_holds_it():
+    config = parse_robot_config({**_raw("leg_type2"), "actuation": {
+        "type": "intvelocity", "kp": 200, "kv": 5, "force_limit": 150, "max_velocity": 6.0}}, "test")
+    arena = make_arena_spec(floor=False)
+    attach_robot(arena, config, "r/")
+    model = arena.compile()
+    np.testing.assert_allclose(model.actuator_actrange, model.jnt_range)  # the target stays in range
+    data = mujoco.MjData(model)
+    data.ctrl[:] = 0.3
+    for _ in range(100):
+        mujoco.mj_step(model, data)
+    expected = np.minimum(0.3 * 100 * model.opt.timestep, model.jnt_range[:, 1])  # the knee's stops at 0
+    np.testing.assert_allclose(data.act, expected)
+    inside = expected > 0
+    np.testing.assert_allclose(data.qpos[inside], expected[inside], atol=0.03)  # the joints follow
+    data.ctrl[:] = 0.0
+    for _ in range(200):
+        mujoco.mj_step(model, data)
+    np.testing.assert_allclose(data.qpos, data.act, atol=0.02)  # held against gravity, no drift
+    np.testing.assert_allclose(data.qvel, 0.0, atol=0.01)
+
+
 def test_two_different_robots_in_one_arena():
     arena = make_arena_spec()
     left = attach_robot(arena, load_robot_config("kuka"), "left/", pos=(0, 0.4, 0))
@@ -113,6 +135,11 @@ def _raw(name):
         (lambda d: d.update(colour="red"), "colour"),
         (lambda d: d["effector"].update(type="laser"), "effector.type"),
         (lambda d: d["actuation"].update(angular_kv=0), "actuation.angular_kv"),
+        (lambda d: d["actuation"].update(type="intvelocity"), "actuation.kp"),
+        (lambda d: d["actuation"].update(kp=100), "actuation.kp"),
+        (lambda d: d["actuation"].update(type="intvelocity", kp=-1), "actuation.kp"),
+        (lambda d: (d["actuation"].update(type="intvelocity", kp=100), d["links"][1]["joints"][0].pop("range")),
+         "actuation.type"),
     ],
 )
 def test_malformed_config_names_file_and_field(tmp_path, edit, field):
