@@ -63,7 +63,6 @@ class BatchedPhysics:
                   and model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_JOINT]
         self._target_columns = np.array([act.start + model.actuator_actadr[i] for i in servos], dtype=int)
         self._target_qpos = np.array([model.jnt_qposadr[model.actuator_trnid[i, 0]] for i in servos], dtype=int)
-        self._time_slice = _state_slice(model, mujoco.mjtState.mjSTATE_TIME)
         home = mujoco.MjData(model)
         self._home_state = np.empty(self.nstate)
         mujoco.mj_getState(model, home, self._home_state, _FULL)
