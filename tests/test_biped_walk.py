@@ -150,6 +150,10 @@ def test_integrated_velocity_legs_start_their_servo_targets_at_the_stance():
     assert not td[keys.DONE].any()
     for i, target in enumerate(targets):
         np.testing.assert_allclose(env.physics.data_for(i).act, target)
+    check_env_specs(env)
+    rollout = env.rollout(100, break_when_any_done=False)  # random actions
+    assert all(torch.isfinite(v).all() for v in rollout.values(True, True) if v.dtype.is_floating_point)
+    assert rollout["next", INFO, "diverged"].sum() == 0
     env.close()
 
 
