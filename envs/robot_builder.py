@@ -84,7 +84,7 @@ def _add_actuators(spec: mujoco.MjSpec, cfg: RobotConfig) -> None:
             act.gear = gear.tolist()
             if act_cfg.type == "intvelocity":
                 # The target's range is the joint's, so a command past a limit does not wind it up.
-                act.set_to_intvelocity(kp=act_cfg.kp, kv=act_cfg.kv, inheritrange=1.0)
+                act.set_to_intvelocity(kp=act_cfg.kp, kv=act_cfg.kv, inheritrange=True)
             else:
                 act.set_to_velocity(kv=act_cfg.angular_kv if k >= first_rotation else act_cfg.kv)
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE

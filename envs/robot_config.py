@@ -234,7 +234,7 @@ def parse_robot_config(data: Any, source: str) -> RobotConfig:
                  {"type", "kv", "kp", "angular_kv", "force_limit", "max_velocity", "gravity_compensation"})
     kv = r.number(r.get(actuation_data, "kv", "actuation."), "actuation.kv", positive=True)
     actuation_type = r.choice(r.get(actuation_data, "type", "actuation.", "velocity"), "actuation.type", ACTUATION_TYPES)
-    kp = actuation_data.get("kp")
+    kp = r.get(actuation_data, "kp", "actuation.", None)
     if actuation_type == "intvelocity":
         if kp is None:
             raise r.fail("actuation.kp", "actuation.type 'intvelocity' needs a position gain kp (N m/rad or N/m)")
