@@ -59,10 +59,10 @@ class BatchedPhysics:
         act = _state_slice(model, mujoco.mjtState.mjSTATE_ACT)
         # Integrated-velocity servos hold their target in the activation: a reset puts it at the
         # joint's new position, or the servo would pull the joint back to the home target.
-        servos = [i for i in range(model.nu) if model.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_INTEGRATOR
-                  and model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_JOINT]
-        self._target_columns = np.array([act.start + model.actuator_actadr[i] for i in servos], dtype=int)
-        self._target_qpos = np.array([model.jnt_qposadr[model.actuator_trnid[i, 0]] for i in servos], dtype=int)
+        servos = np.flatnonzero((model.actuator_dyntype == mujoco.mjtDyn.mjDYN_INTEGRATOR)
+                                & (model.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT))
+        self._target_columns = act.start + model.actuator_actadr[servos]
+        self._target_qpos = model.jnt_qposadr[model.actuator_trnid[servos, 0]]
         home = mujoco.MjData(model)
         self._home_state = np.empty(self.nstate)
         mujoco.mj_getState(model, home, self._home_state, _FULL)

@@ -279,10 +279,11 @@ def parse_robot_config(data: Any, source: str) -> RobotConfig:
         )
     if not any(j for *_, joints in raw_links for j in joints):
         raise r.fail("links", "the robot has no joint")
-    unranged = next((j.name for *_, js in raw_links for j in js if j.range is None), None)
-    if actuation.type == "intvelocity" and unranged is not None:
-        raise r.fail("actuation.type", f"'intvelocity' servos keep their targets inside the joint ranges, "
-                                       f"and joint {unranged!r} has none; use 'velocity' for this robot")
+    if actuation.type == "intvelocity":
+        unranged = next((j.name for *_, js in raw_links for j in js if j.range is None), None)
+        if unranged is not None:
+            raise r.fail("actuation.type", f"'intvelocity' servos keep their targets inside the joint ranges, "
+                                           f"and joint {unranged!r} has none; use 'velocity' for this robot")
 
     effector_data = r.mapping(r.get(data, "effector", ""), "effector")
     r.check_keys(effector_data, "effector.", {"type", "offset", "size"})
