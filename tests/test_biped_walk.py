@@ -109,6 +109,27 @@ def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
     assert td[INFO, "forward"].item() == pytest.approx(max(velocity[3], 0.0) / unit, abs=1e-3)
     assert td[INFO, "lateral"].item() == pytest.approx(np.exp(-abs(y) / unit), abs=1e-4)
     assert td[INFO, "height"].item() == pytest.approx(np.exp(-abs(z - start_height) / unit), abs=1e-4)
+    assert td[INFO, "backward"].item() == pytest.approx(min(velocity[3], 0.0) / unit, abs=1e-3)
+    paper_terms = td[INFO, "forward"] + td[INFO, "lateral"] + td[INFO, "height"]
+    assert td["reward"].flatten().item() == pytest.approx(paper_terms.item(), abs=1e-5)  # backward's weight: 0
+    env.close()
+
+
+def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
+    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, reward_weights={"forward": 1.0, "backward": 1.0})
+    td = env.reset()
+    pelvis = env.model.body(PELVIS).id
+    generator = torch.Generator().manual_seed(2)
+    speeds = []
+    for _ in range(20):
+        for limb in env.limbs:
+            td[limb.name, keys.ACTION] = torch.rand(1, limb.action_dim, generator=generator) * 2 - 1
+        td = env.step(td)["next"]
+        velocity = np.zeros(6)
+        mujoco.mj_objectVelocity(env.model, env.physics.data_for(0), mujoco.mjtObj.mjOBJ_BODY, pelvis, velocity, 0)
+        speeds.append(velocity[3])
+        assert td["reward"].flatten().item() == pytest.approx(velocity[3], abs=1e-3)
+    assert min(speeds) < -1e-3 < 1e-3 < max(speeds)  # both signs were paid
     env.close()
 
 

@@ -2,7 +2,9 @@
 # Legs: robot=leg_type1 on both, +robot@limbs.right=leg_type2 for the mixed biped.
 name: biped_walk
 time_limit: 1000              # policy steps (20 s at 50 Hz)
-reward_weights: {forward: 1.0, lateral: 1.0, height: 1.0}  # Eqs. 10-13
+# Eqs. 10-13; backward (min(V_f, 0), not in the paper) at 1.0 makes forward + backward the signed speed,
+# which does not pay a pelvis rocking in place
+reward_weights: {forward: 1.0, lateral: 1.0, height: 1.0, backward: 0.0}
 # Start stance bias, the knee-back semi-folded postures the leg output modules are trained towards
 # (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}

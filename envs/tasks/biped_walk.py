@@ -29,6 +29,9 @@ module reads the tilt from the feet's orientations, which depend on the leg.
 Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0), ``lateral`` = exp(-|P_l|), ``height`` =
 exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit`` metres (1: in
 metres; the authors' Unity biped is about ten times ours, so 0.1 puts Eqs. 11-13 in its units).
+Not in the paper: ``backward`` = min(V_f, 0), weight 0 by default. Eq. 11 pays a pelvis that rocks
+back and forth in place for every forward swing; at weight 1 the two terms sum to V_f, which pays
+only for net forward motion.
 Metric: ``distance``, the pelvis's forward displacement over the step (m); summed over an episode
 it is the distance walked.
 """
@@ -91,7 +94,8 @@ class BipedWalk(Task):
 
     Args:
         robots: ``{"left": config, "right": config}``, leg robots.
-        reward_weights: weights of ``forward``, ``lateral`` and ``height``.
+        reward_weights: weights of ``forward``, ``lateral``, ``height`` and ``backward`` (0 if
+            not given).
         time_limit: episode length in policy steps.
         posture: robot name to its preferred joint positions (radians), one per joint; straight
             (zeros) for a robot not given.
@@ -119,7 +123,7 @@ class BipedWalk(Task):
     limb_kinds = {limb: ("leg",) for limb in LIMBS}
     default_limbs = LIMBS
     task_obs_dim = 11
-    reward_term_names = ("forward", "lateral", "height")
+    reward_term_names = ("forward", "lateral", "height", "backward")
     metric_names = ("distance",)
     camera_body = PELVIS
 
@@ -281,7 +285,8 @@ class BipedWalk(Task):
         pos, vel = pos / self.length_unit, vel / self.length_unit
         return {"forward": torch.from_numpy(np.maximum(vel[:, 0], 0.0)),
                 "lateral": torch.from_numpy(np.exp(-np.abs(pos[:, 1]))),
-                "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit)))}
+                "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit))),
+                "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0))}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         x = physics.qpos[:, self._qpos.start].copy()
