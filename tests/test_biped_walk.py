@@ -29,6 +29,21 @@ def _env(left, right, batch_size=4, **kwargs):
     return UNNEnv(BipedWalk(robots, **kwargs), batch_size=batch_size, nthread=1)
 
 
+def _random_step(env, td, generator):
+    """One step of uniform random actions in [-1, 1] on every limb; returns the step's "next"."""
+    for limb in env.limbs:
+        td[limb.name, keys.ACTION] = torch.rand(*env.batch_size, limb.action_dim, generator=generator) * 2 - 1
+    return env.step(td)["next"]
+
+
+def _pelvis_velocity(env, sim=0):
+    """MuJoCo's pelvis velocity of simulation ``sim``, world frame: angular (3), then linear (3)."""
+    velocity = np.zeros(6)
+    mujoco.mj_objectVelocity(env.model, env.physics.data_for(sim), mujoco.mjtObj.mjOBJ_BODY,
+                             env.model.body(PELVIS).id, velocity, 0)
+    return velocity
+
+
 @pytest.mark.parametrize("left, right, planar", [(*p, False) for p in PAIRINGS] + [("leg_type1", "leg_type2", True)],
                          ids=["-".join(p) for p in PAIRINGS] + ["leg_type1-leg_type2-planar"])
 def test_specs_and_random_episode(left, right, planar):
@@ -49,16 +64,13 @@ def test_observation_matches_mujoco_and_distance_is_displacement(planar):
     generator = torch.Generator().manual_seed(0)
     distance = torch.zeros(2)
     for _ in range(15):
-        for limb in env.limbs:
-            td[limb.name, keys.ACTION] = torch.rand(2, limb.action_dim, generator=generator) * 2 - 1
-        td = env.step(td)["next"]
+        td = _random_step(env, td, generator)
         distance += td[INFO, "distance"].reshape(-1)
     data = env.physics.data_for(0)
     pelvis = env.model.body(PELVIS).id
     obs = td[keys.TASK_OBS][0].double().numpy()
     np.testing.assert_allclose(obs[:3], data.xpos[pelvis] - data.subtree_com[pelvis], atol=1e-5)
-    velocity = np.zeros(6)
-    mujoco.mj_objectVelocity(env.model, data, mujoco.mjtObj.mjOBJ_BODY, pelvis, velocity, 0)  # world frame
+    velocity = _pelvis_velocity(env)
     np.testing.assert_allclose(obs[3:6], velocity[3:], atol=1e-4)
     np.testing.assert_allclose(obs[6:9], velocity[:3], atol=1e-4)
     np.testing.assert_allclose(obs[9:], data.xpos[pelvis][[2, 1]], atol=1e-5)
@@ -97,14 +109,9 @@ def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
     start_height = env.physics.data_for(0).xpos[env.model.body(PELVIS).id][2]
     generator = torch.Generator().manual_seed(1)
     for _ in range(10):
-        for limb in env.limbs:
-            td[limb.name, keys.ACTION] = torch.rand(1, limb.action_dim, generator=generator) * 2 - 1
-        td = env.step(td)["next"]
-    data = env.physics.data_for(0)
-    pelvis = env.model.body(PELVIS).id
-    velocity = np.zeros(6)
-    mujoco.mj_objectVelocity(env.model, data, mujoco.mjtObj.mjOBJ_BODY, pelvis, velocity, 0)
-    x, y, z = data.xpos[pelvis]
+        td = _random_step(env, td, generator)
+    velocity = _pelvis_velocity(env)
+    x, y, z = env.physics.data_for(0).xpos[env.model.body(PELVIS).id]
     assert abs(z - start_height) > 1e-3 and abs(y) > 1e-4  # the terms below are not at their maxima
     assert td[INFO, "forward"].item() == pytest.approx(max(velocity[3], 0.0) / unit, abs=1e-3)
     assert td[INFO, "lateral"].item() == pytest.approx(np.exp(-abs(y) / unit), abs=1e-4)
@@ -118,17 +125,12 @@ def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
 def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
     env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, reward_weights={"forward": 1.0, "backward": 1.0})
     td = env.reset()
-    pelvis = env.model.body(PELVIS).id
     generator = torch.Generator().manual_seed(2)
     speeds = []
     for _ in range(20):
-        for limb in env.limbs:
-            td[limb.name, keys.ACTION] = torch.rand(1, limb.action_dim, generator=generator) * 2 - 1
-        td = env.step(td)["next"]
-        velocity = np.zeros(6)
-        mujoco.mj_objectVelocity(env.model, env.physics.data_for(0), mujoco.mjtObj.mjOBJ_BODY, pelvis, velocity, 0)
-        speeds.append(velocity[3])
-        assert td["reward"].flatten().item() == pytest.approx(velocity[3], abs=1e-3)
+        td = _random_step(env, td, generator)
+        speeds.append(_pelvis_velocity(env)[3])
+        assert td["reward"].flatten().item() == pytest.approx(speeds[-1], abs=1e-3)
     assert min(speeds) < -1e-3 < 1e-3 < max(speeds)  # both signs were paid
     env.close()
 
