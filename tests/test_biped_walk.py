@@ -135,6 +135,50 @@ def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
     env.close()
 
 
+def test_foot_contact_sensors_see_mujocos_foot_floor_contacts():
+    env = _env("leg_type1", "leg_type2", planar=True)
+    td = env.reset()
+    generator = torch.Generator().manual_seed(3)
+    floor = env.model.geom("floor").id
+    seen = set()
+    for _ in range(40):
+        td = _random_step(env, td, generator)
+        for sim in range(4):
+            data = env.physics.data_for(sim)
+            for limb, address in zip(env.limbs, env.task._touch):
+                foot = env.model.geom_bodyid[env.model.geom(f"{limb.name}/sole").id]
+                touching = any({c.geom1, c.geom2} & {floor} and foot in env.model.geom_bodyid[[c.geom1, c.geom2]]
+                               for c in data.contact[:data.ncon])
+                assert (data.sensordata[address] > 0) == touching
+                seen.add(touching)
+    assert seen == {False, True}
+    env.close()
+
+
+def test_air_time_pays_each_touchdown_its_time_in_the_air_minus_the_target():
+    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, air_time_target=0.1,
+               reward_weights={"air_time": 1.0})
+    env.reset()
+    task, step_time = env.task, env.model.opt.timestep * env.physics.substeps
+    substeps = env.physics.substeps
+
+    def contacts(*on_floor, substep=-1):  # one step's sensor readings: the feet on the floor at one substep
+        sensordata = np.zeros((1, substeps, env.model.nsensordata))
+        sensordata[0, substep, task._touch] = on_floor
+        task.after_step(env.physics, sensordata)
+        return task.reward_terms(env.physics, sensordata)["air_time"].item()
+
+    # The left foot starts in the air and lands: no step. Then it lifts for 8 steps and lands.
+    assert [contacts(0, 1), contacts(1, 1)] == [0.0, 0.0]
+    assert [contacts(0, 1) for _ in range(8)] == [0.0] * 8
+    assert contacts(1, 1) == pytest.approx(8 * step_time - 0.1)
+    # Both lift, the right lands after 2 steps (charged), the left after 3; a contact at any substep counts.
+    contacts(0, 0), contacts(0, 0)
+    assert contacts(0, 1) == pytest.approx(2 * step_time - 0.1)
+    assert contacts(1, 1, substep=0) == pytest.approx(3 * step_time - 0.1)
+    env.close()
+
+
 @pytest.mark.parametrize("planar", [False, True])
 def test_a_tilted_pelvis_ends_the_episode_only_past_fall_tilt(planar):
     env = _env("leg_type1", "leg_type1", batch_size=3, fall_tilt=0.3, planar=planar)
@@ -219,6 +263,9 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match=r"orientation_home must be one of \('stance', 'straight'\), got 'level'"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
                   orientation_home="level")
+    with pytest.raises(ValueError, match="air_time_target must be a duration >= 0 in seconds, got -0.1"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
+                  air_time_target=-0.1)
 
 
 def test_unn_drives_both_legs_with_the_shipped_modules():

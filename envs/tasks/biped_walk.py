@@ -31,7 +31,11 @@ exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit
 metres; the authors' Unity biped is about ten times ours, so 0.1 puts Eqs. 11-13 in its units).
 Not in the paper: ``backward`` = min(V_f, 0), weight 0 by default. Eq. 11 pays a pelvis that rocks
 back and forth in place for every forward swing; at weight 1 the two terms sum to V_f, which pays
-only for net forward motion.
+only for net forward motion. ``air_time`` (legged_gym's feet air time): at each foot's touchdown,
+its time in the air since it left the floor minus ``air_time_target`` (s), summed over the feet;
+weight 0 by default. It pays steps, which standing never takes, and charges shuffles shorter than
+the target. A foot touches the floor in a step when its contact sensor (the foot's body against
+the floor) finds a contact in any of the step's substeps.
 Metric: ``distance``, the pelvis's forward displacement over the step (m); summed over an episode
 it is the distance walked.
 """
@@ -59,6 +63,10 @@ _ORIGIN_SITE = "com_origin"  # a site at the origin of every massive leg body, f
 # The planar pelvis's joints, in order: slides along world x and z, then the pitch hinge.
 _PLANAR_JOINTS = {"x": (mujoco.mjtJoint.mjJNT_SLIDE, [1, 0, 0]), "z": (mujoco.mjtJoint.mjJNT_SLIDE, [0, 0, 1]),
                   "pitch": (mujoco.mjtJoint.mjJNT_HINGE, [0, 1, 0])}
+
+
+def _touch_sensor(limb: str) -> str:
+    return f"touch/{limb}_foot"
 
 
 class _Stance:
@@ -94,8 +102,8 @@ class BipedWalk(Task):
 
     Args:
         robots: ``{"left": config, "right": config}``, leg robots.
-        reward_weights: weights of ``forward``, ``lateral``, ``height`` and ``backward`` (0 if
-            not given).
+        reward_weights: weights of ``forward``, ``lateral``, ``height``, ``backward`` and
+            ``air_time`` (0 if not given).
         time_limit: episode length in policy steps.
         posture: robot name to its preferred joint positions (radians), one per joint; straight
             (zeros) for a robot not given.
@@ -117,13 +125,14 @@ class BipedWalk(Task):
             before this option).
         observe_tilt: append the world's vertical in the pelvis frame (3) to the task
             observation (14-D); False: the paper's 11-D observation.
+        air_time_target: seconds in the air the ``air_time`` term subtracts at each touchdown.
     """
 
     name = "biped_walk"
     limb_kinds = {limb: ("leg",) for limb in LIMBS}
     default_limbs = LIMBS
     task_obs_dim = 11
-    reward_term_names = ("forward", "lateral", "height", "backward")
+    reward_term_names = ("forward", "lateral", "height", "backward", "air_time")
     metric_names = ("distance",)
     camera_body = PELVIS
 
@@ -146,6 +155,7 @@ class BipedWalk(Task):
         planar: bool = False,
         orientation_home: str = "stance",
         observe_tilt: bool = False,
+        air_time_target: float = 0.1,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -169,6 +179,9 @@ class BipedWalk(Task):
         self.length_unit, self.fall_tilt, self.planar = length_unit, fall_tilt, planar
         self.orientation_home = orientation_home
         self.observe_tilt = observe_tilt
+        if not air_time_target >= 0:
+            raise ValueError(f"biped_walk air_time_target must be a duration >= 0 in seconds, got {air_time_target}")
+        self.air_time_target = air_time_target
         self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0)
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
@@ -208,6 +221,9 @@ class BipedWalk(Task):
                                  pos=list(np.asarray(foot.pos) + level @ [0.0, 0.0, half - stance.foot_radius]),
                                  quat=list(matrix_to_quat(torch.from_numpy(level)).numpy()), rgba=[0.85, 0.85, 0.85, 1],
                                  friction=[1.0, 0.01, 0.001], contype=ROBOT_CONTYPE, conaffinity=ROBOT_CONAFFINITY)
+            arena.add_sensor(name=_touch_sensor(limb), type=mujoco.mjtSensor.mjSENS_CONTACT,
+                             objtype=mujoco.mjtObj.mjOBJ_BODY, objname=foot.parent.name,
+                             reftype=mujoco.mjtObj.mjOBJ_GEOM, refname="floor", intprm=[1, 0, 1])
         for body in arena.bodies:
             if body.name.startswith(tuple(f"{limb}/" for limb in LIMBS)) and body.geoms:
                 body.add_site(name=f"{body.name}_{_ORIGIN_SITE}", pos=[0, 0, 0], size=[0.001, 0, 0])
@@ -232,6 +248,13 @@ class BipedWalk(Task):
         self._pelvis_moment = float(model.body_mass[pelvis_id]) * torch.from_numpy(model.body_ipos[pelvis_id].copy())
         self._total_mass = float(model.body_mass[pelvis_id]) + sum(m for _, _, m in self._com_chains)
         self._last_x = np.zeros(batch_size)
+        self._touch = np.array([model.sensor_adr[model.sensor(_touch_sensor(limb.name)).id] for limb in limbs])
+        # Per foot: on the floor at the last step; in the air since it left the floor this episode
+        # (a foot that starts above the floor has not stepped); seconds in the air; the touchdown
+        # this step ended, in seconds (0: none).
+        shape = (batch_size, len(limbs))
+        self._on_floor, self._lifted = np.zeros(shape, dtype=bool), np.zeros(shape, dtype=bool)
+        self._air_time, self._swing = np.zeros(shape), np.zeros(shape)
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
@@ -242,6 +265,16 @@ class BipedWalk(Task):
             qpos[:, limb.qpos_indices] = np.clip(stance.qpos + noise, stance.lower, stance.upper)
         physics.reset(ids, qpos=qpos)
         self._last_x[ids] = 0.0
+        self._on_floor[ids], self._lifted[ids], self._air_time[ids], self._swing[ids] = False, False, 0.0, 0.0
+
+    def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
+        on_floor = (sensordata[:, :, self._touch] > 0).any(axis=1)
+        touchdown = on_floor & self._lifted
+        self._swing = np.where(touchdown, self._air_time, 0.0)
+        self._lifted = ~on_floor & (self._lifted | self._on_floor)
+        step_time = physics.model.opt.timestep * physics.substeps
+        self._air_time = np.where(self._lifted, self._air_time + step_time, 0.0)
+        self._on_floor = on_floor
 
     def pelvis(self, physics: BatchedPhysics) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Pelvis position, rotation matrix, linear and angular velocity (world frame) of every simulation.
@@ -286,7 +319,8 @@ class BipedWalk(Task):
         return {"forward": torch.from_numpy(np.maximum(vel[:, 0], 0.0)),
                 "lateral": torch.from_numpy(np.exp(-np.abs(pos[:, 1]))),
                 "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit))),
-                "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0))}
+                "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0)),
+                "air_time": torch.from_numpy(np.where(self._swing > 0, self._swing - self.air_time_target, 0.0).sum(1))}
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         x = physics.qpos[:, self._qpos.start].copy()
