@@ -159,7 +159,7 @@ def test_air_time_pays_each_touchdown_its_time_in_the_air_minus_the_target():
     env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, air_time_target=0.1,
                reward_weights={"air_time": 1.0})
     env.reset()
-    task, step_time = env.task, env.model.opt.timestep * env.physics.substeps
+    task, step_time = env.task, 1 / env.control_rate
     substeps = env.physics.substeps
 
     def contacts(*on_floor, substep=-1):  # one step's sensor readings: the feet on the floor at one substep
@@ -176,6 +176,34 @@ def test_air_time_pays_each_touchdown_its_time_in_the_air_minus_the_target():
     contacts(0, 0), contacts(0, 0)
     assert contacts(0, 1) == pytest.approx(2 * step_time - 0.1)
     assert contacts(1, 1, substep=0) == pytest.approx(3 * step_time - 0.1)
+    env.close()
+
+
+@pytest.mark.parametrize("observe_tilt", [False, True])
+def test_gait_clock_is_observed_and_the_gait_term_is_the_share_of_feet_in_time_with_it(observe_tilt):
+    period, swing_fraction = 0.5, 0.4
+    env = _env("leg_type1", "leg_type2", planar=True, observe_tilt=observe_tilt, gait_period=period,
+               gait_swing_fraction=swing_fraction, reward_weights={"gait": 1.0})
+    check_env_specs(env)
+    assert env.observation_spec[keys.TASK_OBS].shape[-1] == 11 + 3 * observe_tilt + 2
+    td = env.reset()
+    np.testing.assert_allclose(td[keys.TASK_OBS][:, -2:].numpy(), [[0.0, 1.0]] * 4, atol=1e-6)  # phase 0
+    generator = torch.Generator().manual_seed(4)
+    agreements = set()
+    for step in range(1, 31):
+        td = _random_step(env, td, generator)
+        phase = (step / env.control_rate / period) % 1.0
+        angle = 2 * np.pi * phase
+        np.testing.assert_allclose(td[keys.TASK_OBS][:, -2:].numpy(), [[np.sin(angle), np.cos(angle)]] * 4, atol=1e-5)
+        swing = {"left": phase < swing_fraction, "right": (phase + 0.5) % 1.0 < swing_fraction}
+        on_floor = env.physics.sensordata[:, :, env.task._touch] > 0
+        for sim in range(4):
+            agree = [on_floor[sim, :, i].any() != swing[limb.name] for i, limb in enumerate(env.limbs)]
+            assert td[INFO, "gait"][sim].item() == pytest.approx(np.mean(agree))
+            agreements.add(np.mean(agree))
+    assert agreements == {0.0, 0.5, 1.0}
+    phase_zero = env.reset()[keys.TASK_OBS][:, -2:].numpy()  # a new episode starts the clock again
+    np.testing.assert_allclose(phase_zero, [[0.0, 1.0]] * 4, atol=1e-6)
     env.close()
 
 
@@ -266,6 +294,11 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match="air_time_target must be a duration >= 0 in seconds, got -0.1"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
                   air_time_target=-0.1)
+    with pytest.raises(ValueError, match="gait_period must be a positive duration in seconds or null, got 0"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, gait_period=0)
+    with pytest.raises(ValueError, match=r"gait_swing_fraction must be in \(0, 1\)"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
+                  gait_period=1.0, gait_swing_fraction=1.0)
 
 
 def test_unn_drives_both_legs_with_the_shipped_modules():

@@ -25,6 +25,8 @@ Task observation (11-D, world frame, paper 3.6): pelvis position relative to the
 pelvis lateral offset from the platform's axis (1). With ``observe_tilt``, 14-D: then the world's
 vertical in the pelvis frame (3), the pelvis's tilt, which the 11 values lack: without it a task
 module reads the tilt from the feet's orientations, which depend on the leg.
+With ``gait_period``, 2 more: the sine and cosine of a gait clock's phase, which starts at 0
+with each episode and turns once every ``gait_period`` seconds.
 
 Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0), ``lateral`` = exp(-|P_l|), ``height`` =
 exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit`` metres (1: in
@@ -35,7 +37,11 @@ only for net forward motion. ``air_time`` (legged_gym's feet air time): at each 
 its time in the air since it left the floor minus ``air_time_target`` (s), summed over the feet;
 weight 0 by default. It pays steps, which standing never takes, and charges shuffles shorter than
 the target. A foot touches the floor in a step when its contact sensor (the foot's body against
-the floor) finds a contact in any of the step's substeps.
+the floor) finds a contact in any of the step's substeps. ``gait`` (the periodic reward of
+Siekmann et al., 2021, with contacts in place of foot forces and speeds): the fraction of the
+feet whose contact agrees with the clock, which swings the left foot for the first
+``gait_swing_fraction`` of each period and the right foot half a period later; weight 0 by
+default, and always 0 without a clock. Standing earns 1/2 of it on average, stepping in time 1.
 Metric: ``distance``, the pelvis's forward displacement over the step (m); summed over an episode
 it is the distance walked.
 """
@@ -67,6 +73,11 @@ _PLANAR_JOINTS = {"x": (mujoco.mjtJoint.mjJNT_SLIDE, [1, 0, 0]), "z": (mujoco.mj
 
 def _touch_sensor(limb: str) -> str:
     return f"touch/{limb}_foot"
+
+
+def _step_time(physics: BatchedPhysics) -> float:
+    """Seconds of simulated time per policy step."""
+    return physics.model.opt.timestep * physics.substeps
 
 
 class _Stance:
@@ -102,8 +113,8 @@ class BipedWalk(Task):
 
     Args:
         robots: ``{"left": config, "right": config}``, leg robots.
-        reward_weights: weights of ``forward``, ``lateral``, ``height``, ``backward`` and
-            ``air_time`` (0 if not given).
+        reward_weights: weights of ``forward``, ``lateral``, ``height``, ``backward``,
+            ``air_time`` and ``gait`` (0 if not given).
         time_limit: episode length in policy steps.
         posture: robot name to its preferred joint positions (radians), one per joint; straight
             (zeros) for a robot not given.
@@ -126,13 +137,16 @@ class BipedWalk(Task):
         observe_tilt: append the world's vertical in the pelvis frame (3) to the task
             observation (14-D); False: the paper's 11-D observation.
         air_time_target: seconds in the air the ``air_time`` term subtracts at each touchdown.
+        gait_period: seconds per turn of the gait clock, observed (2 values) and followed by the
+            ``gait`` term; None: no clock.
+        gait_swing_fraction: the share of each period a foot should be in the air.
     """
 
     name = "biped_walk"
     limb_kinds = {limb: ("leg",) for limb in LIMBS}
     default_limbs = LIMBS
     task_obs_dim = 11
-    reward_term_names = ("forward", "lateral", "height", "backward", "air_time")
+    reward_term_names = ("forward", "lateral", "height", "backward", "air_time", "gait")
     metric_names = ("distance",)
     camera_body = PELVIS
 
@@ -156,6 +170,8 @@ class BipedWalk(Task):
         orientation_home: str = "stance",
         observe_tilt: bool = False,
         air_time_target: float = 0.1,
+        gait_period: float | None = None,
+        gait_swing_fraction: float = 0.4,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -182,7 +198,13 @@ class BipedWalk(Task):
         if not air_time_target >= 0:
             raise ValueError(f"biped_walk air_time_target must be a duration >= 0 in seconds, got {air_time_target}")
         self.air_time_target = air_time_target
-        self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0)
+        if gait_period is not None and not gait_period > 0:
+            raise ValueError(f"biped_walk gait_period must be a positive duration in seconds or null, got {gait_period}")
+        if not 0 < gait_swing_fraction < 1:
+            raise ValueError(f"biped_walk gait_swing_fraction must be in (0, 1) (a share of the period), "
+                             f"got {gait_swing_fraction}")
+        self.gait_period, self.gait_swing_fraction = gait_period, gait_swing_fraction
+        self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0) + (2 if gait_period else 0)
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
@@ -255,6 +277,8 @@ class BipedWalk(Task):
         shape = (batch_size, len(limbs))
         self._on_floor, self._lifted = np.zeros(shape, dtype=bool), np.zeros(shape, dtype=bool)
         self._air_time, self._swing = np.zeros(shape), np.zeros(shape)
+        self._steps = np.zeros(batch_size)  # policy steps since the episode started, for the gait clock
+        self._swing_offsets = np.array([LIMBS.index(limb.name) / len(LIMBS) for limb in limbs])
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
         qpos = physics.qpos[ids]
@@ -266,15 +290,20 @@ class BipedWalk(Task):
         physics.reset(ids, qpos=qpos)
         self._last_x[ids] = 0.0
         self._on_floor[ids], self._lifted[ids], self._air_time[ids], self._swing[ids] = False, False, 0.0, 0.0
+        self._steps[ids] = 0.0
 
     def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
         on_floor = (sensordata[:, :, self._touch] > 0).any(axis=1)
         touchdown = on_floor & self._lifted
         self._swing = np.where(touchdown, self._air_time, 0.0)
         self._lifted = ~on_floor & (self._lifted | self._on_floor)
-        step_time = physics.model.opt.timestep * physics.substeps
-        self._air_time = np.where(self._lifted, self._air_time + step_time, 0.0)
+        self._air_time = np.where(self._lifted, self._air_time + _step_time(physics), 0.0)
         self._on_floor = on_floor
+        self._steps += 1
+
+    def gait_phase(self, physics: BatchedPhysics) -> np.ndarray:
+        """The gait clock's phase in [0, 1) of every simulation, (batch,); requires ``gait_period``."""
+        return (self._steps * _step_time(physics) / self.gait_period) % 1.0
 
     def pelvis(self, physics: BatchedPhysics) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Pelvis position, rotation matrix, linear and angular velocity (world frame) of every simulation.
@@ -311,6 +340,9 @@ class BipedWalk(Task):
         parts = [-com, vel, angvel, pos[:, 2:3], pos[:, 1:2]]
         if self.observe_tilt:
             parts.append(rot[:, 2, :])  # the world's z axis in the pelvis frame: row 2 of R
+        if self.gait_period:
+            angle = 2 * np.pi * self.gait_phase(physics)
+            parts.append(np.stack([np.sin(angle), np.cos(angle)], -1))
         return torch.from_numpy(np.concatenate(parts, axis=1))
 
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
@@ -320,7 +352,14 @@ class BipedWalk(Task):
                 "lateral": torch.from_numpy(np.exp(-np.abs(pos[:, 1]))),
                 "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit))),
                 "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0)),
-                "air_time": torch.from_numpy(np.where(self._swing > 0, self._swing - self.air_time_target, 0.0).sum(1))}
+                "air_time": torch.from_numpy(np.where(self._swing > 0, self._swing - self.air_time_target, 0.0).sum(1)),
+                "gait": torch.from_numpy(self._gait_agreement(physics))}
+
+    def _gait_agreement(self, physics: BatchedPhysics) -> np.ndarray:
+        if not self.gait_period:
+            return np.zeros(physics.batch_size)
+        swing = (self.gait_phase(physics)[:, None] + self._swing_offsets) % 1.0 < self.gait_swing_fraction
+        return (self._on_floor != swing).mean(1)
 
     def metrics(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         x = physics.qpos[:, self._qpos.start].copy()
