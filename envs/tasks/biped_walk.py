@@ -41,7 +41,8 @@ the floor) finds a contact in any of the step's substeps. ``gait`` (the periodic
 Siekmann et al., 2021, with contacts in place of foot forces and speeds): the fraction of the
 feet whose contact agrees with the clock, which swings the left foot for the first
 ``gait_swing_fraction`` of each period and the right foot half a period later; weight 0 by
-default, and always 0 without a clock. Standing earns 1/2 of it on average, stepping in time 1.
+default, and always 0 without a clock. Standing on both feet earns 1 - ``gait_swing_fraction``
+of it, stepping in time 1.
 Metric: ``distance``, the pelvis's forward displacement over the step (m); summed over an episode
 it is the distance walked.
 """
