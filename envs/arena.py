@@ -89,3 +89,31 @@ def attach_robot(
     frame = parent.add_frame(pos=list(pos), quat=quat)
     arena.attach(build_robot_spec(config), prefix=prefix, frame=frame)
     return AttachedRobot(prefix=prefix, config=config)
+
+
+def add_contact_sensor(arena: mujoco.MjSpec, name: str, objtype: mujoco.mjtObj, objname: str,
+                       reftype: mujoco.mjtObj, refname: str) -> None:
+    """Adds a contact sensor between two objects (geoms or bodies) that reads above 0 while they touch.
+
+    Args:
+        arena: the arena spec.
+        name: the sensor's name.
+        objtype, objname: the first object.
+        reftype, refname: the second object.
+    """
+    # intprm: report the "found" field (how many contacts matched), no reduction, one slot.
+    arena.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_CONTACT, objtype=objtype, objname=objname,
+                     reftype=reftype, refname=refname, intprm=[1, 0, 1])
+
+
+def touched_in_step(sensordata: np.ndarray, addresses: np.ndarray) -> np.ndarray:
+    """Which contact sensors found a contact in any substep of a step.
+
+    Args:
+        sensordata: one step's readings, (batch, substeps, nsensordata).
+        addresses: the sensors' addresses in ``sensordata``.
+
+    Returns:
+        (batch, len(addresses)) bool.
+    """
+    return (sensordata[:, :, addresses] > 0).any(axis=1)

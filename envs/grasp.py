@@ -24,6 +24,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from unn_rl.envs.arena import add_contact_sensor, touched_in_step
 from unn_rl.envs.physics import BatchedPhysics
 
 RULES = ("each", "all")
@@ -86,9 +87,8 @@ class WeldGrasp:
             geom = arena.geom(pad)
             if geom is None:
                 raise ValueError(f"pad geom {pad!r} not found in arena {arena.modelname!r}")
-            arena.add_sensor(name=self._sensor(pad), type=mujoco.mjtSensor.mjSENS_CONTACT,
-                             objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=pad, reftype=mujoco.mjtObj.mjOBJ_BODY,
-                             refname=self.target, intprm=[1, 0, 1])
+            add_contact_sensor(arena, self._sensor(pad), mujoco.mjtObj.mjOBJ_GEOM, pad,
+                               mujoco.mjtObj.mjOBJ_BODY, self.target)
             arena.add_equality(name=self._hold(pad), type=JOINTS[self.joint], objtype=mujoco.mjtObj.mjOBJ_BODY,
                                name1=geom.parent.name, name2=self.target, active=False, solref=self.solref)
 
@@ -109,7 +109,7 @@ class WeldGrasp:
 
     def update(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
         """Reads the step's contacts and switches on the holds the rule grants."""
-        self.touching = (sensordata[:, :, self._sensors] > 0).any(axis=1)
+        self.touching = touched_in_step(sensordata, self._sensors)
         grant = self.touching if self.rule == "each" else self.touching.all(axis=1, keepdims=True) & self.touching
         new = grant & ~self.held
         ids = np.flatnonzero(new.any(axis=1))

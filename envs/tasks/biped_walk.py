@@ -54,7 +54,7 @@ import mujoco
 import numpy as np
 import torch
 
-from unn_rl.envs.arena import attach_robot, make_arena_spec
+from unn_rl.envs.arena import add_contact_sensor, attach_robot, make_arena_spec, touched_in_step
 from unn_rl.envs.ik import solve_ik
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import EFFECTOR_SITE, ROBOT_CONAFFINITY, ROBOT_CONTYPE, build_robot_spec
@@ -244,9 +244,8 @@ class BipedWalk(Task):
                                  pos=list(np.asarray(foot.pos) + level @ [0.0, 0.0, half - stance.foot_radius]),
                                  quat=list(matrix_to_quat(torch.from_numpy(level)).numpy()), rgba=[0.85, 0.85, 0.85, 1],
                                  friction=[1.0, 0.01, 0.001], contype=ROBOT_CONTYPE, conaffinity=ROBOT_CONAFFINITY)
-            arena.add_sensor(name=_touch_sensor(limb), type=mujoco.mjtSensor.mjSENS_CONTACT,
-                             objtype=mujoco.mjtObj.mjOBJ_BODY, objname=foot.parent.name,
-                             reftype=mujoco.mjtObj.mjOBJ_GEOM, refname="floor", intprm=[1, 0, 1])
+            add_contact_sensor(arena, _touch_sensor(limb), mujoco.mjtObj.mjOBJ_BODY, foot.parent.name,
+                               mujoco.mjtObj.mjOBJ_GEOM, "floor")
         for body in arena.bodies:
             if body.name.startswith(tuple(f"{limb}/" for limb in LIMBS)) and body.geoms:
                 body.add_site(name=f"{body.name}_{_ORIGIN_SITE}", pos=[0, 0, 0], size=[0.001, 0, 0])
@@ -278,7 +277,9 @@ class BipedWalk(Task):
         shape = (batch_size, len(limbs))
         self._on_floor, self._lifted = np.zeros(shape, dtype=bool), np.zeros(shape, dtype=bool)
         self._air_time, self._swing = np.zeros(shape), np.zeros(shape)
-        self._steps = np.zeros(batch_size)  # policy steps since the episode started, for the gait clock
+        # Policy steps since the episode started, for the gait clock: the env's own step count
+        # starts at a random offset when episodes are staggered.
+        self._steps = np.zeros(batch_size)
         self._swing_offsets = np.array([LIMBS.index(limb.name) / len(LIMBS) for limb in limbs])
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
@@ -294,7 +295,7 @@ class BipedWalk(Task):
         self._steps[ids] = 0.0
 
     def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
-        on_floor = (sensordata[:, :, self._touch] > 0).any(axis=1)
+        on_floor = touched_in_step(sensordata, self._touch)
         touchdown = on_floor & self._lifted
         self._swing = np.where(touchdown, self._air_time, 0.0)
         self._lifted = ~on_floor & (self._lifted | self._on_floor)

@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 import torch
 
-from unn_rl.envs.arena import attach_robot, make_arena_spec
+from unn_rl.envs.arena import add_contact_sensor, attach_robot, make_arena_spec
 from unn_rl.envs.limb import EffectorPose
 from unn_rl.envs.physics import BatchedPhysics
 from unn_rl.envs.robot_builder import WORLD_CONAFFINITY, WORLD_CONTYPE
@@ -117,8 +117,7 @@ class Tennis(Task):
         paddle_body = arena.geom(robot.name("paddle")).parent.name
         for name, objtype, other in (("ball_wall", mujoco.mjtObj.mjOBJ_GEOM, "wall"),
                                      ("ball_paddle", mujoco.mjtObj.mjOBJ_BODY, paddle_body)):
-            arena.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_CONTACT, objtype=mujoco.mjtObj.mjOBJ_GEOM,
-                             objname="ball", reftype=objtype, refname=other, intprm=[1, 0, 1])
+            add_contact_sensor(arena, name, mujoco.mjtObj.mjOBJ_GEOM, "ball", objtype, other)
         return arena, {LIMB: robot}
 
     def bind(self, model, limbs, batch_size):
