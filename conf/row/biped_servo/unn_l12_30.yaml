@@ -1,0 +1,5 @@
+# @package _global_
+# Row biped/unn_l12_30 with Leg Type 2's joints on the integrated-velocity servos too (biped_planar_gait).
+defaults:
+  - /row/biped/unn_l12_30
+  - /actuation@limbs.right.actuation: leg_servo

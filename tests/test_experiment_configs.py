@@ -1,0 +1,57 @@
+"""The shipped experiment configs (conf/experiment): every row composes, the originals pass train.py's checks."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from unn_rl.conf import CONF_DIR
+from unn_rl.experiment import settings_from_overrides
+
+EXPERIMENTS = sorted(path.stem for path in Path(CONF_DIR, "experiment").glob("*.yaml"))
+
+# The command lines results/biped/README.md's "A gait clock" (attempt 6b) ran with; its experiment
+# config, biped_planar_gait, must compose to the same config.
+GAIT_OVERRIDES = [
+    "experiment=biped_planar", "task.observe_tilt=true", "robot.actuation.type=intvelocity",
+    "+robot.actuation.kp=200", "robot.actuation.kv=10", "ppo.gamma=0.998", "ppo.lmbda=0.99",
+    "ppo.reward_scale=0.2", "env.batch_size=64", "ppo.epochs=10", "ppo.minibatch_size=2048",
+    "ppo.total_frames=6553600", "task.reward_weights.backward=1.0", "task.gait_period=0.8",
+    "task.reward_weights.gait=2.0", "task.reward_weights.lateral=0.0", "task.reward_weights.height=0.2",
+]
+RIGHT_SERVO = ["limbs.right.actuation.type=intvelocity", "+limbs.right.actuation.kp=200",
+               "limbs.right.actuation.kv=10"]
+
+
+def _compose(overrides, hydra=False):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        return compose("config", overrides=list(overrides), return_hydra_config=hydra)
+
+
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+def test_every_row_of_a_shipped_experiment_composes_and_its_originals_pass_the_checks(experiment):
+    rows = _compose([f"experiment={experiment}"], hydra=True).hydra.sweeper.params["+row"].split(",")
+    names = []
+    for row in rows:
+        cfg = _compose([f"experiment={experiment}", f"+row={row}"])
+        if cfg.row.kept_of is None:
+            assert settings_from_overrides([f"experiment={experiment}", f"+row={row}"]).robots
+        else:
+            # A transfer loads its original's stored module, so the original must run before it
+            # (the experiments run their rows in order); train.py checks the rest once that exists.
+            assert cfg.row.kept_of in names, f"{row}: original {cfg.row.kept_of!r} is not an earlier row"
+        names.append(cfg.row.name)
+    assert len(set(names)) == len(rows)
+
+
+@pytest.mark.parametrize("row", ["unn_original", "unn_l12_0", "unn_l12_30", "ppo_original", "ppo_l12_0",
+                                 "ppo_l12_100"])
+def test_the_gait_experiment_is_the_command_line_its_results_ran_with(row):
+    transfer = "_l12_" in row
+    by_hand = _compose([*GAIT_OVERRIDES, *(RIGHT_SERVO if transfer else []), f"+row=biped/{row}"])
+    shipped = _compose(["experiment=biped_planar_gait", f"+row={'biped_servo' if transfer else 'biped'}/{row}"])
+    assert OmegaConf.to_container(shipped) == OmegaConf.to_container(by_hand)
+    if transfer:
+        assert shipped.limbs.right.name == "leg_type2" and shipped.limbs.right.actuation.type == "intvelocity"
