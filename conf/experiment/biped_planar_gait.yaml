@@ -3,7 +3,7 @@
 # 6b): integrated-velocity leg servos, the pelvis's tilt observed, the signed forward speed, a clock
 # the task module observes with a reward for feet that keep time with it, the planar biped's alive
 # terms off (lateral) or cut (height), and a longer horizon. None of these is in the paper; with
-# them one UNN original of three walked and no PPO original. One process per seed, the rows in turn:
+# them one UNN original of six walked and no PPO original of six. One process per seed, rows in turn:
 #   python train.py -m experiment=biped_planar_gait env.nthread=1 env.seed=<seed>
 #   python -m unn_rl.report multirun/biped_planar_gait --out results/biped/planar_gait --title "Biped Walk, gait clock"
 defaults:
