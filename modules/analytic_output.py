@@ -36,6 +36,7 @@ from unn_rl.envs.robot_config import JOINT_DOF, RobotConfig
 from unn_rl.modules.kinematics import KinematicChain
 
 _QPOS = {"ball": 4, "free": 7}  # position coordinates per joint type; hinge and slide have one
+LIMIT_MARGIN = 0.1  # rad (m for a slide): the default ``limit_margin``
 
 
 class AnalyticOutputModule(torch.nn.Module):
@@ -63,7 +64,7 @@ class AnalyticOutputModule(torch.nn.Module):
         damping: float = 0.05,
         singular_threshold: float = 0.03,
         angular_weight: float = 0.25,
-        limit_margin: float = 0.1,
+        limit_margin: float = LIMIT_MARGIN,
     ):
         super().__init__()
         if damping <= 0 or singular_threshold < 0 or angular_weight <= 0 or limit_margin < 0:

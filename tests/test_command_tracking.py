@@ -1,7 +1,14 @@
-"""The command-tracking diagnostic: one row per window, and the HCL effector carries out its commands."""
-import torch
+"""The command-tracking diagnostic: one row per window, the HCL effector carries out its commands, joints at a limit."""
+import math
 
-from unn_rl.command_tracking import command_tracking
+import pytest
+import torch
+from tensordict import TensorDict
+
+from unn_rl import keys
+from unn_rl.command_tracking import command_tracking, limit_shares, limited_joints
+from unn_rl.experiment import make_env, settings_from_overrides
+from unn_rl.modules.analytic_output import LIMIT_MARGIN
 
 
 def test_a_free_hcl_effector_carries_out_its_commands():
@@ -37,3 +44,35 @@ def test_per_limb_columns_give_each_effectors_own_figures():
     for name in ("command (m/s)", "angular command (rad/s)"):
         left, right = values[f"left: {name}"], values[f"right: {name}"]
         assert left != right and abs((left + right) / 2 - values[name]) <= 0.0011, (name, left, right)
+
+
+def test_limit_columns_name_each_limited_joint_and_count_the_simulations_at_an_end():
+    torch.manual_seed(0)
+    overrides = ["task=biped_walk", "robot=leg_type1", "+robot@limbs.right=leg_type2", "mode=unn", "env.nthread=1"]
+    table = command_tracking(overrides, steps=4, batch=2, windows=[0], limits=True)
+    header, _, row = table.splitlines()
+    names = [cell.strip() for cell in header.strip("|").split("|")]
+    joints = ["left/hip_pitch", "left/hip_roll", "left/knee", "right/hip_pitch", "right/hip_roll", "right/knee",
+              "right/ankle"]
+    assert names[-len(joints):] == [f"{joint} at a limit" for joint in joints]
+    values = [float(cell) for cell in row.strip("|").split("|")[-len(joints):]]
+    assert all(0.0 <= v <= 1.0 for v in values)
+
+    settings = settings_from_overrides(overrides)
+    env = make_env(settings, 2, seed=0)
+    right = env.limbs[1]
+    limited = limited_joints(env, right)
+    env.close()
+    assert [(name, i) for name, i, _, _ in limited] == [(joint, i) for i, joint in enumerate(joints[3:])]
+    knee = limited[2]
+    assert knee[2:] == pytest.approx((math.radians(-150), 0.0))
+    # The knee at its lower end in one simulation of two, just inside the margin in neither.
+    q = torch.zeros(2, 4)
+    q[:, 2] = torch.tensor([knee[2], knee[2] + LIMIT_MARGIN + 0.01])
+    q[:, 0] = 0.3  # inside the hip's range, away from its ends
+    data = TensorDict({"next": TensorDict({keys.joint_pos("right"): q}, [2])}, [2])
+    figures = limit_shares(right, limited, data)
+    assert figures["right/knee at a limit"].item() == 0.5
+    # The ankle's range is [0, 150] degrees: 0 is its lower end.
+    assert figures["right/ankle at a limit"].item() == 1.0
+    assert figures["right/hip_pitch at a limit"].item() == 0.0

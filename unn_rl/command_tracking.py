@@ -12,12 +12,17 @@ held to its angular commands), Eq. 15's tracking value (:mod:`unn_rl.recovery`, 
 :class:`~unn_rl.modes.CommandTracking`), for a task of two effectors their relative speed along
 the line between them, commanded and reached (the *stretch*: holding one object, a commanded
 stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics;
-with ``--per-limb``, the six speed figures of each effector alone after them.
+with ``--per-limb``, the six speed figures of each effector alone after them; with ``--limits``,
+last, for each limited joint the share of simulations in which it ends the step within
+:data:`~unn_rl.modules.analytic_output.LIMIT_MARGIN` (the margin inside which the analytic output
+module holds a joint) of an end of its range: a joint at a limit cannot carry out a command that
+moves it further, and a stance one robot holds can drive another's joints to their ends.
 
 Usage::
 
     python -m unn_rl.command_tracking experiment=dual_arm_table3 +row=dual_arm/hcl_bb_0 robot=berkeley_blue \\
         mode.task_module=RUN/modules/dual_arm_raise_plank_task.unnmod [--steps 500 --batch 20 --windows 0,50,150,300]
+        [--per-limb] [--limits]
 """
 from __future__ import annotations
 
@@ -30,6 +35,7 @@ from unn_rl import keys
 from unn_rl.envs.unn_env import INFO
 from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
+from unn_rl.modules.analytic_output import LIMIT_MARGIN
 from unn_rl.modules.rotations import matrix_to_rotvec
 from unn_rl.recovery import TRACKING, effector_poses, make_residual_reward
 from unn_rl.squeeze import effector_motion, stretch
@@ -64,8 +70,28 @@ def _speed_figures(motions: list[tuple[torch.Tensor, ...]], prefix: str = "") ->
     return {prefix + name: value for name, value in figures.items()}
 
 
+def limited_joints(env, limb) -> list[tuple[str, int, float, float]]:
+    """A limb's joints that have a range: name, index in the limb's joint positions, lower and upper end."""
+    model = env.model
+    positions = list(limb.qpos_indices)
+    joints = []
+    for name in limb.chain.joint_names:
+        joint = model.joint(name)
+        if model.jnt_limited[joint.id] and joint.qposadr[0] in positions:
+            lower, upper = model.jnt_range[joint.id]
+            joints.append((name, positions.index(joint.qposadr[0]), float(lower), float(upper)))
+    return joints
+
+
+def limit_shares(limb, joints, data) -> dict[str, torch.Tensor]:
+    """The share of simulations in which each of ``joints`` ends the step within the margin of a limit."""
+    q = data["next", keys.joint_pos(limb.name)]
+    return {f"{name} at a limit": ((q[..., i] <= lower + LIMIT_MARGIN) | (q[..., i] >= upper - LIMIT_MARGIN)).float().mean()
+            for name, i, lower, upper in joints}
+
+
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000,
-                     per_limb: bool = False) -> str:
+                     per_limb: bool = False, limits: bool = False) -> str:
     """The Markdown table described in the module docstring.
 
     Args:
@@ -76,6 +102,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         seed: the env's seed (``eval.seed``'s default: the test episodes).
         per_limb: also give the six speed figures of each effector alone (columns ``"<limb>: ..."``,
             after the task's terms).
+        limits: also give, last, each limited joint's share of simulations at a limit (columns
+            ``"<joint> at a limit"``, the joint's compiled name, which begins with its limb's).
 
     Returns:
         The table, one row per window.
@@ -86,6 +114,7 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
     defaults = CommandTracking()
     tracking = make_residual_reward(env, defaults.alpha, defaults.angular_weight, weight=1.0)
     effectors = env.effectors
+    joints = [(limb, limited_joints(env, limb)) for limb in env.limbs] if limits else []
     dt = 1.0 / env.control_rate
     per_step = []
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
@@ -104,6 +133,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
             for limb, motion in zip(effectors, motions) if per_limb else ():
                 figures.update(_speed_figures([motion], prefix=f"{limb.name}: "))
+            for limb, limb_joints in joints:
+                figures.update(limit_shares(limb, limb_joints, stepped))
             per_step.append(figures)
     env.close()
     names = list(per_step[0])
@@ -122,10 +153,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--batch", type=int, default=20)
     parser.add_argument("--windows", default="0,50,150,300", help="first step of each window")
     parser.add_argument("--per-limb", action="store_true", help="also each effector's speed figures alone")
+    parser.add_argument("--limits", action="store_true", help="also each limited joint's share of simulations at a limit")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     windows = [int(w) for w in args.windows.split(",")]
-    print(command_tracking(args.overrides, args.steps, args.batch, windows, per_limb=args.per_limb))
+    print(command_tracking(args.overrides, args.steps, args.batch, windows, per_limb=args.per_limb, limits=args.limits))
 
 
 if __name__ == "__main__":
