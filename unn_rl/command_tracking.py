@@ -32,7 +32,8 @@ import torch
 from torchrl.envs import ExplorationType, set_exploration_type
 
 from unn_rl import keys
-from unn_rl.envs.unn_env import INFO
+from unn_rl.envs.limb import Limb
+from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modes import CommandTracking, make_mode_policy
 from unn_rl.modules.analytic_output import LIMIT_MARGIN
@@ -70,8 +71,17 @@ def _speed_figures(motions: list[tuple[torch.Tensor, ...]], prefix: str = "") ->
     return {prefix + name: value for name, value in figures.items()}
 
 
-def limited_joints(env, limb) -> list[tuple[str, int, float, float]]:
-    """A limb's joints that have a range: name, index in the limb's joint positions, lower and upper end."""
+def limited_joints(env: UNNEnv, limb: Limb) -> list[tuple[str, int, float, float]]:
+    """A limb's joints that have a range.
+
+    Args:
+        env: the env whose compiled model holds the limb.
+        limb: one of ``env.limbs``.
+
+    Returns:
+        Per limited joint, in chain order: its compiled name, its index in the limb's joint
+        positions (``keys.joint_pos(limb.name)``), and the lower and upper end of its range.
+    """
     model = env.model
     positions = list(limb.qpos_indices)
     joints = []
@@ -83,8 +93,17 @@ def limited_joints(env, limb) -> list[tuple[str, int, float, float]]:
     return joints
 
 
-def limit_shares(limb, joints, data) -> dict[str, torch.Tensor]:
-    """The share of simulations in which each of ``joints`` ends the step within the margin of a limit."""
+def limit_shares(limb: Limb, joints: list[tuple[str, int, float, float]], data) -> dict[str, torch.Tensor]:
+    """The share of simulations in which each joint ends a step within :data:`LIMIT_MARGIN` of an end.
+
+    Args:
+        limb: the joints' limb.
+        joints: its :func:`limited_joints`.
+        data: a stepped tensordict (the joint positions are read from ``"next"``).
+
+    Returns:
+        ``"<joint> at a limit"`` to a scalar share in [0, 1], per joint.
+    """
     q = data["next", keys.joint_pos(limb.name)]
     return {f"{name} at a limit": ((q[..., i] <= lower + LIMIT_MARGIN) | (q[..., i] >= upper - LIMIT_MARGIN)).float().mean()
             for name, i, lower, upper in joints}

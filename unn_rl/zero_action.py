@@ -1,8 +1,9 @@
 """The do-nothing baseline: every limb's action zero, on a run's test episodes.
 
 A learner's figures mean little without what doing nothing earns on the same episodes: on a
-velocity-servoed robot a zero action holds each joint still; on an integrated-velocity servo it
-holds the joint's target, so the robot keeps its start pose as well as its servos can. This builds
+velocity-servoed robot a zero action asks each joint to stand still, which the servo yields
+from under load; on an integrated-velocity servo it holds the joint's target, so the robot keeps
+its start pose as well as its servos can. This builds
 the env ``train.py`` would evaluate on from the same overrides (``eval.batch_size``,
 ``eval.seed``, ``eval.time_limit``, ``eval.episodes``), runs the zero action on it and prints the
 mean return, episode length and each metric summed over an episode.
@@ -19,12 +20,21 @@ import torch
 from tensordict.nn import TensorDictModule
 
 from unn_rl import keys
+from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.evaluation import evaluate
 from unn_rl.experiment import make_env, settings_from_overrides
 
 
-def make_zero_action_policy(env) -> TensorDictModule:
-    """A policy writing each limb's action as zeros, read off the task observation's batch shape."""
+def make_zero_action_policy(env: UNNEnv) -> TensorDictModule:
+    """A policy writing each limb's action as zeros.
+
+    Args:
+        env: the env whose limbs' action sizes it writes.
+
+    Returns:
+        A module reading the task observation (for its batch shape only) and writing every
+        limb's action.
+    """
     dims = [limb.action_dim for limb in env.limbs]
     return TensorDictModule(lambda obs: tuple(obs.new_zeros(*obs.shape[:-1], d) for d in dims),
                             in_keys=[keys.TASK_OBS], out_keys=[keys.action(limb.name) for limb in env.limbs])
