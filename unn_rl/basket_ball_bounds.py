@@ -16,11 +16,9 @@ Usage: ``python -m unn_rl.basket_ball_bounds [--episodes 100]``.
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
 
 import numpy as np
 import torch
-from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule
 
 from unn_rl.evaluation import evaluate
@@ -28,13 +26,10 @@ from unn_rl.experiment import make_env, settings_from_overrides
 from unn_rl.modules.basket_catcher import make_basket_catcher
 from unn_rl.output_module_report import shipped
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline
+from unn_rl.zero_action import make_zero_action_policy
 
 PAIRINGS = ("hcl_mounted", "kuka", "generic3")
 CATCH_MARGIN_S = 0.5  # s past the longest flight
-
-
-def _still(env) -> Callable[[TensorDictBase], TensorDictBase]:
-    return lambda td: td.update(env.action_spec.zero())
 
 
 def _catcher(env) -> TensorDictModule:
@@ -53,7 +48,7 @@ def bounds(hands: str, episodes: int | None = None) -> dict[str, dict[str, float
     settings = settings_from_overrides(["experiment=basket_ball_table5", "mode=ppo", f"robot={hands}"])
     episodes = episodes or settings.eval.episodes
     figures = {}
-    for name, make_policy in (("doing nothing", _still), ("hand-written catcher", _catcher)):
+    for name, make_policy in (("doing nothing", make_zero_action_policy), ("hand-written catcher", _catcher)):
         env = make_env(settings, episodes, settings.eval.seed, time_limit=settings.eval.time_limit)
         try:
             result = evaluate(env, make_policy(env), episodes, ["kept"])
