@@ -34,7 +34,7 @@ from omegaconf import DictConfig, OmegaConf
 from unn_rl.config import ConfigError
 from unn_rl.curves import plot_learning_curve
 from unn_rl.evaluation import evaluate
-from unn_rl.experiment import Settings, check_config, make_env
+from unn_rl.experiment import Settings, check_config, make_env, make_test_env
 from unn_rl.modes import ModePolicy, make_mode_policy
 from unn_rl.ppo import make_value_network, train
 from unn_rl.run_logging import make_run_logger
@@ -47,7 +47,7 @@ MODULES_DIR = "modules"
 
 def run_evaluation(settings: Settings, policy: ModePolicy, path: str) -> dict:
     """Evaluates the policy on its own env (``eval.seed``) and writes the figures as JSON."""
-    env = make_env(settings, settings.eval.batch_size, settings.eval.seed, settings.eval.time_limit)
+    env = make_test_env(settings)
     try:
         evaluation = evaluate(env, policy.actor, settings.eval.episodes, deterministic=settings.eval.deterministic)
     finally:
@@ -132,7 +132,7 @@ def main(cfg: DictConfig) -> None:
 
     evaluation = run_evaluation(settings, policy, os.path.join(run_dir, "eval.json"))
     if settings.eval.video:
-        video_env = make_env(settings, 1, settings.eval.seed, settings.eval.time_limit)
+        video_env = make_test_env(settings, 1)
         try:
             log.info("video %s", record_rollout(video_env, policy.actor, os.path.join(run_dir, "rollout.gif"),
                                                 settings.eval.video_steps))

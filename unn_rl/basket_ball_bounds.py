@@ -22,7 +22,7 @@ import torch
 from tensordict.nn import TensorDictModule
 
 from unn_rl.evaluation import evaluate
-from unn_rl.experiment import make_env, settings_from_overrides
+from unn_rl.experiment import make_test_env, settings_from_overrides
 from unn_rl.modules.basket_catcher import make_basket_catcher
 from unn_rl.output_module_report import shipped
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline
@@ -49,7 +49,7 @@ def bounds(hands: str, episodes: int | None = None) -> dict[str, dict[str, float
     episodes = episodes or settings.eval.episodes
     figures = {}
     for name, make_policy in (("doing nothing", make_zero_action_policy), ("hand-written catcher", _catcher)):
-        env = make_env(settings, episodes, settings.eval.seed, time_limit=settings.eval.time_limit)
+        env = make_test_env(settings, episodes)
         try:
             result = evaluate(env, make_policy(env), episodes, ["kept"])
             # A ball that nothing catches is down soon after its longest flight: up for longer, it was caught.

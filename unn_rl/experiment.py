@@ -165,3 +165,17 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
                          actuator_lock_probability=env.actuator_lock_probability) if training else {}
     return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed,
                   stagger=training and env.stagger_episodes, **randomization)
+
+
+def make_test_env(settings: Settings, batch_size: int | None = None) -> UNNEnv:
+    """The env of the run's test episodes: ``eval.seed``, ``eval.time_limit``, the robots as built.
+
+    Args:
+        settings: the checked config.
+        batch_size: number of simulations; ``eval.batch_size`` when None.
+
+    Returns:
+        The env.
+    """
+    size = settings.eval.batch_size if batch_size is None else batch_size
+    return make_env(settings, size, settings.eval.seed, settings.eval.time_limit)

@@ -22,7 +22,7 @@ from tensordict.nn import TensorDictModule
 from unn_rl import keys
 from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.evaluation import evaluate
-from unn_rl.experiment import make_env, settings_from_overrides
+from unn_rl.experiment import make_test_env, settings_from_overrides
 
 
 def make_zero_action_policy(env: UNNEnv) -> TensorDictModule:
@@ -52,7 +52,7 @@ def zero_action_evaluation(overrides: list[str]) -> dict[str, float]:
         and ``final/<metric>``.
     """
     settings = settings_from_overrides(overrides)
-    env = make_env(settings, settings.eval.batch_size, settings.eval.seed, settings.eval.time_limit)
+    env = make_test_env(settings)
     try:
         return evaluate(env, make_zero_action_policy(env), settings.eval.episodes)["mean"]
     finally:
