@@ -36,13 +36,14 @@ from unn_rl.curves import plot_learning_curve
 from unn_rl.evaluation import evaluate
 from unn_rl.experiment import Settings, check_config, make_env, make_test_env
 from unn_rl.modes import ModePolicy, make_mode_policy
-from unn_rl.ppo import make_value_network, train
+from unn_rl.ppo import CoBody, make_task_value_network, make_value_network, train
 from unn_rl.run_logging import make_run_logger
 from unn_rl.store import save_module
 from unn_rl.video import record_rollout
 
 log = logging.getLogger(__name__)
 MODULES_DIR = "modules"
+CO_BODY_SEED_OFFSET = 104729  # the co-body's episodes are not the first body's (as the collector workers' 7919)
 
 
 def run_evaluation(settings: Settings, policy: ModePolicy, path: str) -> dict:
@@ -95,8 +96,17 @@ def main(cfg: DictConfig) -> None:
         settings = check_config(cfg)
         torch.set_num_threads(settings.run.torch_threads)
         torch.manual_seed(settings.env.seed)
-        env = make_env(settings, settings.env.batch_size, settings.env.seed, training=True)
+        # Co-training splits the simulations between the two bodies (check_config: an even number).
+        simulations = settings.env.batch_size // (2 if settings.co_robots else 1)
+        env = make_env(settings, simulations, settings.env.seed, training=True)
         policy = make_mode_policy(settings.mode, env, settings.ppo.frames_per_batch)
+        co_bodies = []
+        if settings.co_robots:
+            co_env = make_env(settings, simulations, settings.env.seed + CO_BODY_SEED_OFFSET, training=True,
+                              robots=settings.co_robots)
+            co_policy = make_mode_policy(settings.mode, co_env, settings.ppo.frames_per_batch,
+                                         task_network=policy.stored[0].network)
+            co_bodies.append(CoBody(co_env, co_policy.actor, co_policy.batch_transform))
     except (ConfigError, FileNotFoundError, ValueError) as exc:
         raise SystemExit(f"error: {exc}") from None  # the message, without a traceback
     run_dir = settings.run.run_dir
@@ -113,7 +123,7 @@ def main(cfg: DictConfig) -> None:
         if ppo.init_log_std is not None:  # before train() resumes a checkpoint, which then overrides it
             for stage in policy.stored:
                 stage.network.log_std.data.fill_(ppo.init_log_std)
-        critic = make_value_network(env, ppo.critic_hidden)
+        critic = (make_task_value_network if co_bodies else make_value_network)(env, ppo.critic_hidden)
         logger = make_run_logger(run_dir, settings.logger, exp_name=os.path.basename(os.path.abspath(run_dir)),
                                  config=config)
         try:
@@ -122,13 +132,15 @@ def main(cfg: DictConfig) -> None:
                          for i in range(ppo.collector_workers)]
             result = train(env, policy.actor, critic, policy.stage, policy.trainable, ppo, run_dir, logger,
                            resume=settings.run.resume, batch_transform=policy.batch_transform,
-                           env_factories=factories)
+                           env_factories=factories, co_bodies=co_bodies)
         finally:
             logger.close()
         log.info("trained %d frames in %d batches (%.0f frames/s%s)", result["frames"], result["batches"],
                  result["frames_per_s"], f", resumed at {result['resumed_from']}" if result["resumed_from"] else "")
         plot_learning_curve(result["csv"], os.path.join(run_dir, "learning_curve.png"), title=title)
     env.close()
+    for body in co_bodies:
+        body.env.close()
 
     evaluation = run_evaluation(settings, policy, os.path.join(run_dir, "eval.json"))
     if settings.eval.video:

@@ -6,7 +6,9 @@ robots' fit to the task's limbs. A problem raises :class:`~unn_rl.config.ConfigE
 
 Robots: ``robot`` is put on every limb of the task; ``limbs.<limb>`` (e.g.
 ``+robot@limbs.right=berkeley_blue``) overrides it for one limb; ``mode=hcl`` puts its virtual
-robot (``mode.robot``) on every limb.
+robot (``mode.robot``) on every limb. ``co_limbs.<limb>`` (e.g. ``+robot@co_limbs.right=leg_type2``)
+puts a robot on a second body, which a ``mode=unn`` task module trains on beside the first
+(co-training: :class:`~unn_rl.ppo.CoBody`); its limbs not named keep the first body's robots.
 """
 from __future__ import annotations
 
@@ -29,7 +31,7 @@ from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modes import MODES, HCLMode
 
 # ``row`` is an experiment's table metadata (see unn_rl.report), read by the report, not here.
-SECTIONS = {"task", "robot", "limbs", "mode", "logger", "ppo", "env", "eval", "row",
+SECTIONS = {"task", "robot", "limbs", "co_limbs", "mode", "logger", "ppo", "env", "eval", "row",
             *(f.name for f in dataclasses.fields(RunConfig))}
 
 
@@ -46,6 +48,7 @@ class Settings:
     task_class: type[Task]
     task_kwargs: dict[str, Any]
     robots: dict[str, RobotConfig]
+    co_robots: dict[str, RobotConfig] | None = None
 
     @property
     def robot_names(self) -> str:
@@ -84,6 +87,16 @@ def check_config(cfg: DictConfig) -> Settings:
                           f"{list(task_class.default_limbs)}")
     robots = {limb: _parse_robot(limbs[limb], f"limbs.{limb}") if limb in limbs else _parse_robot(cfg.robot, "robot")
               for limb in task_class.default_limbs}
+    co_limbs = dict(cfg.get("co_limbs") or {})
+    unknown_co_limbs = sorted(set(co_limbs) - set(task_class.default_limbs))
+    if unknown_co_limbs:
+        raise ConfigError(f"invalid config co_limbs.{unknown_co_limbs[0]}: task {task_name!r} has limbs "
+                          f"{list(task_class.default_limbs)}")
+    co_robots = {limb: _parse_robot(co_limbs[limb], f"co_limbs.{limb}") if limb in co_limbs else robots[limb]
+                 for limb in task_class.default_limbs} if co_limbs else None
+    if co_robots is not None and mode_name != "unn":
+        raise ConfigError(f"invalid config co_limbs: co-training trains a fresh task module (mode=unn), "
+                          f"not mode {mode_name!r}; remove co_limbs")
     mode = load_section("mode", cfg.mode, MODES[mode_name])
     if isinstance(mode, HCLMode):
         try:
@@ -96,14 +109,19 @@ def check_config(cfg: DictConfig) -> Settings:
         env=load_section("env", cfg.get("env"), EnvConfig), eval=load_section("eval", cfg.get("eval"), EvalConfig),
         logger=load_section("logger", cfg.get("logger"), LoggerConfig),
         mode=mode, task_class=task_class, task_kwargs=task_kwargs,
-        robots=robots,
+        robots=robots, co_robots=co_robots,
     )
     if settings.ppo.frames_per_batch % settings.env.batch_size:
         raise ConfigError(f"invalid config ppo.frames_per_batch: {settings.ppo.frames_per_batch} is not a multiple "
                           f"of env.batch_size {settings.env.batch_size}")
     if mode_name == "primitive" and task_name != "reacher":
         raise ConfigError(f"invalid config task.name: mode primitive trains on the reacher task, not {task_name!r}")
+    if co_robots is not None and settings.env.batch_size % 2:
+        raise ConfigError(f"invalid config env.batch_size: {settings.env.batch_size}; co-training splits the "
+                          f"simulations evenly between the two bodies, give an even number")
     make_task(settings)  # the task checks its own arguments and the robots' fit
+    if co_robots is not None:
+        make_task(settings, co_robots)
     return settings
 
 
@@ -128,18 +146,18 @@ def settings_from_overrides(overrides: Sequence[str]) -> Settings:
         return check_config(cfg)
 
 
-def make_task(settings: Settings) -> Task:
-    """The task with the configured robot on each of its limbs."""
+def make_task(settings: Settings, robots: dict[str, RobotConfig] | None = None) -> Task:
+    """The task with the configured robot on each of its limbs, or with ``robots`` (a co-body's)."""
     try:
-        return settings.task_class(dict(settings.robots), **settings.task_kwargs)
+        return settings.task_class(dict(settings.robots if robots is None else robots), **settings.task_kwargs)
     except TaskInterfaceError as exc:
-        raise ConfigError(f"invalid config robot: {exc}") from None
+        raise ConfigError(f"invalid config {'robot' if robots is None else 'co_limbs'}: {exc}") from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"invalid config task: {exc}") from None
 
 
 def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | None = None,
-             training: bool = False) -> UNNEnv:
+             training: bool = False, robots: dict[str, RobotConfig] | None = None) -> UNNEnv:
     """A batched env of the configured task.
 
     Args:
@@ -152,12 +170,14 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
             ``env.actuator_lock_probability`` say and whose task may start episodes in a later phase
             (:attr:`~unn_rl.envs.tasks.base.Task.training`); test envs run whole episodes from the
             start on the robots as built.
+        robots: the robot on each limb; the configured ones when None (a co-body's:
+            ``settings.co_robots``).
 
     Returns:
         The env.
     """
     env = settings.env
-    task = make_task(settings)
+    task = make_task(settings, robots)
     if time_limit is not None:
         task.time_limit = int(time_limit)
     task.training = training

@@ -367,7 +367,8 @@ def _frames(fraction: float, original: int, frames_per_batch: int) -> int:
     return frames_per_batch * math.ceil(fraction * original / frames_per_batch) if fraction > 0 else 0
 
 
-def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate: bool = False) -> ModePolicy:
+def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate: bool = False,
+                     task_network: GaussianMLP | None = None) -> ModePolicy:
     """The actor and what a mode trains and stores, over the env's limbs.
 
     Args:
@@ -376,7 +377,11 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
         frames_per_batch: PPO's batch, to round a transfer's budget to whole batches.
         keep_intermediate: a three-stage pipeline keeps its effector states and commands in its
             output (diagnostics; the modes that need them keep them anyway).
+        task_network: ``mode=unn``: the task network to train, shared with another body's policy
+            (co-training); None makes a fresh one.
     """
+    if task_network is not None and not isinstance(mode, UNNMode):
+        raise ValueError(f"a shared task network is for mode 'unn' (co-training), not {mode.name!r}")
     task_file = f"{env.task.name}_task.unnmod"
     if isinstance(mode, PrimitiveMode):
         limbs = [make_limb_modules(limb, prior=mode.output_prior) for limb in env.limbs]
@@ -408,7 +413,8 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
-        task = make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound, mode.command_space)
+        task = task_network or make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound,
+                                                 mode.command_space)
         transforms = []
         if mode.tracking_weight > 0:
             transforms.append(make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,

@@ -28,7 +28,12 @@ from typing import Any
 
 import torch
 from tensordict import TensorDictBase
-from tensordict.nn import ProbabilisticTensorDictModule, ProbabilisticTensorDictSequential, TensorDictModule
+from tensordict.nn import (
+    ProbabilisticTensorDictModule,
+    ProbabilisticTensorDictSequential,
+    TensorDictModule,
+    TensorDictSequential,
+)
 from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
@@ -52,6 +57,7 @@ from unn_rl.config import ConfigError, PPOConfig
 from unn_rl.envs.unn_env import INFO
 from unn_rl.evaluation import mean_or_nan
 from unn_rl.exploration import CorrelatedSample, noise_correlation
+from unn_rl.modules.task_module import task_in_keys
 from unn_rl.modules.vanilla import vanilla_in_keys
 from unn_rl.pipeline import ppo_keys
 from unn_rl.run_logging import RunLogger
@@ -83,9 +89,50 @@ def make_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueO
     return ValueOperator(mlp, in_keys=in_keys)
 
 
+def make_task_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueOperator:
+    """A robot-agnostic critic: a tanh MLP over the task module's inputs, writing ``"state_value"``.
+
+    It reads what every body gives the task module (each limb's effector state and the task
+    observation), so one critic serves a task module trained on several bodies at once
+    (:class:`CoBody`); joint states differ in size from robot to robot.
+
+    Args:
+        env: the env; its limbs are read from its action keys, the task observation's size from
+            its observation spec.
+        hidden: hidden layer sizes.
+    """
+    limbs = [key[0] for key in env.action_keys]
+    in_dim = keys.EFFECTOR_STATE_DIM * len(limbs) + env.observation_spec[keys.TASK_OBS].shape[-1]
+    mlp = MLP(in_features=in_dim, out_features=1, num_cells=list(hidden), activation_class=torch.nn.Tanh)
+    return ValueOperator(mlp, in_keys=task_in_keys(limbs))
+
+
+@dataclasses.dataclass
+class CoBody:
+    """Another body the trained task module runs on while it trains (co-training).
+
+    Each batch then holds an equal share of frames from the run's own env and from every co-body's;
+    PPO updates the one task module on all of them.
+
+    Attributes:
+        env: the co-body's batched env (its robots on the task's limbs).
+        actor: the pipeline over its robot modules, sharing the trained task network.
+        batch_transform: applied to its batches as ``train``'s own is to the run's env's.
+    """
+
+    env: EnvBase
+    actor: ProbabilisticTensorDictSequential
+    batch_transform: Callable[[TensorDictBase], TensorDictBase] | None = None
+
+
 def _distribution_index(modules: Sequence) -> int:
     """Where the trained stage's distribution (the pipeline's last probabilistic module) is."""
     return max(i for i, module in enumerate(modules) if isinstance(module, ProbabilisticTensorDictModule))
+
+
+def _first_trained_index(modules: Sequence) -> int:
+    """Where the first module with trainable parameters is."""
+    return next(i for i, module in enumerate(modules) if any(p.requires_grad for p in module.parameters()))
 
 
 def loss_actor(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorDictSequential:
@@ -99,9 +146,17 @@ def loss_actor(actor: ProbabilisticTensorDictSequential) -> ProbabilisticTensorD
     the batch was collected: :func:`collection_policy` keeps those outputs in the batch.
     """
     modules = list(actor.module)
-    last = _distribution_index(modules)
-    first = next(i for i, module in enumerate(modules) if any(p.requires_grad for p in module.parameters()))
-    return ProbabilisticTensorDictSequential(*modules[first: last + 1])
+    return ProbabilisticTensorDictSequential(*modules[_first_trained_index(modules): _distribution_index(modules) + 1])
+
+
+def body_critic(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule) -> TensorDictSequential:
+    """``critic`` behind the actor's frozen modules before its trained stage, for GAE on one body.
+
+    GAE values the next states too, whose effector states the collector never computed: this runs
+    the body's own input modules on them first.
+    """
+    modules = list(actor.module)
+    return TensorDictSequential(*modules[:_first_trained_index(modules)], critic)
 
 
 def collection_policy(actor: ProbabilisticTensorDictSequential, correlation: float = 0.0
@@ -146,9 +201,13 @@ def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule
                        normalize_advantage=cfg.normalize_advantage)
     action, log_prob = ppo_keys(stage)
     loss.set_keys(action=action, sample_log_prob=log_prob)
+    return loss, make_advantage(critic, cfg)
+
+
+def make_advantage(critic: TensorDictModule, cfg: PPOConfig) -> GAE:
+    """TorchRL's GAE with ``cfg``'s gamma and lambda, valuing states with ``critic``."""
     # vectorized=None would silently fall back to the Python-loop estimator in torchrl 0.15.
-    advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, vectorized=True)
-    return loss, advantage
+    return GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, vectorized=True)
 
 
 @contextlib.contextmanager
@@ -220,6 +279,17 @@ class EpisodeTracker:
         return returns, lengths
 
 
+def _update_keys(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule, loss: ClipPPOLoss) -> list:
+    """What one minibatch update reads: the loss span's and critic's inputs, the action pair, GAE's outputs."""
+    tensor_keys = loss.tensor_keys
+    return list(dict.fromkeys([*loss_actor(actor).in_keys, *critic.in_keys, tensor_keys.action,
+                               tensor_keys.sample_log_prob, tensor_keys.advantage, tensor_keys.value_target]))
+
+
+def _simulations(env: EnvBase) -> int:
+    return env.batch_size[0] if len(env.batch_size) else 1
+
+
 def train(
     env: EnvBase,
     actor: TensorDictModule,
@@ -233,6 +303,7 @@ def train(
     resume: bool = True,
     batch_transform: Callable[[TensorDictBase], TensorDictBase] | None = None,
     env_factories: Sequence[Callable[[], EnvBase]] | None = None,
+    co_bodies: Sequence[CoBody] = (),
 ) -> dict[str, Any]:
     """Trains ``actor`` with PPO, checkpointing to and resuming from ``run_dir/checkpoint.pt``.
 
@@ -240,7 +311,8 @@ def train(
         env: the batched env (``cfg.frames_per_batch`` must be a multiple of its batch size). It
             stays open: the caller closes it.
         actor: the pipeline with ``stage`` trained.
-        critic: the value network.
+        critic: the value network; with ``co_bodies``, one on the task module's inputs
+            (:func:`make_task_value_network`).
         stage: the trained stage.
         trainable_params: the parameters to optimise (the trained stage's); the critic's are added.
         cfg: PPO settings.
@@ -253,6 +325,9 @@ def train(
             of them), each with its own seed; unused when collecting in this process. The
             workers' env generators are not checkpointed: a resumed multi-worker run draws new
             episodes from their seeds.
+        co_bodies: other bodies to collect on beside ``env``, each as many simulations as
+            ``env``; each batch is then split evenly between the bodies, and the rows also log
+            ``episode_return/body<i>`` (0: ``env``'s).
 
     Returns:
         ``frames``, ``batches``, ``resumed_from`` (frames, or None), ``frames_per_s`` (this
@@ -261,7 +336,17 @@ def train(
     workers = cfg.collector_workers
     if workers and (env_factories is None or len(env_factories) != workers):
         raise ConfigError(f"invalid config ppo.collector_workers: {workers} workers need {workers} env factories")
-    n_sims = (env.batch_size[0] if len(env.batch_size) else 1) * max(1, workers)
+    if workers and co_bodies:
+        raise ConfigError(f"invalid config ppo.collector_workers: {workers}; co-training (co_limbs) collects in "
+                          f"this process, set it to 0")
+    bodies = [CoBody(env, actor, batch_transform), *co_bodies]
+    if len({_simulations(body.env) for body in bodies}) > 1:
+        raise ValueError(f"co-training needs as many simulations on every body, got "
+                         f"{[_simulations(body.env) for body in bodies]}")
+    if co_bodies and not set(critic.in_keys) <= set(loss_actor(actor).in_keys):
+        raise ValueError(f"co-training needs a critic on the task module's inputs (make_task_value_network); "
+                         f"this one reads {critic.in_keys}")
+    n_sims = _simulations(env) * max(1, workers) * len(bodies)
     if cfg.frames_per_batch % n_sims:
         raise ConfigError(f"invalid config ppo.frames_per_batch: {cfg.frames_per_batch} is not a multiple of "
                           f"the env's batch size {n_sims} (env.batch_size)")
@@ -272,6 +357,9 @@ def train(
     trainable = list(trainable_params)
     params = trainable + list(critic.parameters())
     loss_module, advantage = make_loss(actor, critic, stage, cfg)
+    # Each body values its states through its own input modules; the loss reads effector states.
+    advantages = [make_advantage(body_critic(body.actor, critic), cfg) for body in bodies] if co_bodies else [advantage]
+    update_keys = _update_keys(actor, critic, loss_module)
     optimizer = torch.optim.Adam([{"params": trainable}, {"params": list(critic.parameters())}], lr=cfg.lr, eps=1e-5)
 
     frames, batches, elapsed, resumed_from = 0, 0, 0.0, None
@@ -283,6 +371,9 @@ def train(
         critic.load_state_dict(state["critic"])
         optimizer.load_state_dict(state["optimizer"])
         set_rng_states(state["rng"], env)
+        for body, states in zip(co_bodies, state.get("co_body_rng", [])):
+            if len(states) == _simulations(body.env):  # as set_rng_states: a resumed run may use another batch size
+                body.env.set_generator_states(states)
         frames, batches, elapsed = state["frames"], state["batches"], state["elapsed_s"]
         resumed_from = frames
     logger.start(resumed_from, state["logger"] if state else None)
@@ -292,7 +383,8 @@ def train(
             "format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION, "stage": stage,
             "frames": frames, "batches": batches, "elapsed_s": elapsed,
             "actor": actor.state_dict(), "critic": critic.state_dict(), "optimizer": optimizer.state_dict(),
-            "rng": get_rng_states(env), "logger": logger.state_dict(), "config": dataclasses.asdict(cfg),
+            "rng": get_rng_states(env), "co_body_rng": [body.env.generator_states() for body in co_bodies],
+            "logger": logger.state_dict(), "config": dataclasses.asdict(cfg),
         })
 
     remaining_batches = max(0, math.ceil((cfg.total_frames - frames) / cfg.frames_per_batch))
@@ -302,13 +394,14 @@ def train(
         return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": float("nan"),
                 "checkpoint": ckpt_path, "csv": logger.csv_path}
 
-    total = remaining_batches * cfg.frames_per_batch
+    body_frames = cfg.frames_per_batch // len(bodies)
     correlation = noise_correlation(cfg.noise_time_constant_s, env.control_rate) if cfg.noise_time_constant_s else 0.0
-    collector = make_collector(env, collection_policy(actor, correlation), cfg.frames_per_batch, total,
-                               env_factories if workers else None)
+    collectors = [make_collector(body.env, collection_policy(body.actor, correlation), body_frames,
+                                 remaining_batches * body_frames, env_factories if workers else None)
+                  for body in bodies]
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(cfg.frames_per_batch),
                                     sampler=SamplerWithoutReplacement(), batch_size=cfg.minibatch_size)
-    episodes = EpisodeTracker(n_sims)
+    trackers = [EpisodeTracker(_simulations(body.env) * max(1, workers)) for body in bodies]
     last_return = float("nan")
     start_frames, t_process = frames, time.perf_counter()
 
@@ -318,13 +411,19 @@ def train(
                disable=not logger.cfg.progress_bar, mininterval=1.0)
     try:
         t_batch = time.perf_counter()
-        for data in collector:
-            if batch_transform is not None:
-                data = batch_transform(data)
-            returns, lengths = episodes.update(data)
-            if cfg.reward_scale != 1.0:
-                # After the episode figures, which stay in the env's units.
-                data.set(keys.REWARD, data.get(keys.REWARD) * cfg.reward_scale)
+        for parts in zip(*collectors):
+            parts = list(parts)
+            returns, lengths, body_returns = [], [], {}
+            for i, (body, tracker) in enumerate(zip(bodies, trackers)):
+                if body.batch_transform is not None:
+                    parts[i] = body.batch_transform(parts[i])
+                body_episodes = tracker.update(parts[i])
+                returns += body_episodes[0]
+                lengths += body_episodes[1]
+                body_returns[f"episode_return/body{i}"] = mean_or_nan(body_episodes[0])
+                if cfg.reward_scale != 1.0:
+                    # After the episode figures, which stay in the env's units.
+                    parts[i].set(keys.REWARD, parts[i].get(keys.REWARD) * cfg.reward_scale)
             lr = cfg.lr * (1.0 - frames / cfg.total_frames) if cfg.anneal_lr else cfg.lr
             for group in optimizer.param_groups:
                 group["lr"] = lr
@@ -332,8 +431,12 @@ def train(
             with torch_threads(cfg.update_threads):
                 for _ in range(cfg.epochs):
                     with torch.no_grad():
-                        data = advantage(data)  # recomputed each epoch, as the critic moves
-                    buffer.extend(data.reshape(-1))
+                        # Recomputed each epoch, as the critic moves.
+                        parts = [body_advantage(part) for body_advantage, part in zip(advantages, parts)]
+                    if co_bodies:  # the bodies' joint-level keys differ in size: only what the update reads
+                        buffer.extend(torch.cat([part.reshape(-1).select(*update_keys) for part in parts]))
+                    else:
+                        buffer.extend(parts[0].reshape(-1))
                     for minibatch in buffer:
                         losses = loss_module(minibatch)
                         total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
@@ -345,33 +448,38 @@ def train(
                             if name in losses.keys():
                                 figures[name].append(losses[name].detach().mean().item())
                         figures["grad_norm"].append(grad_norm.item())
-            collector.update_policy_weights_()
+            for collector in collectors:
+                collector.update_policy_weights_()
 
-            frames += data.numel()
+            batch_frames = sum(part.numel() for part in parts)
+            frames += batch_frames
             batches += 1
             now = time.perf_counter()
             elapsed += now - t_batch
             if returns:
                 last_return = mean_or_nan(returns)
+            # The batch's, not the env spec's: a batch transform may add its own (tracking).
+            info_names = set.intersection(*(set(part["next"].get(INFO, {}).keys()) for part in parts))
             row = {
                 "batch": batches, "frames": frames, "time_s": round(elapsed, 3),
-                "frames_per_s": round(data.numel() / (now - t_batch), 2),
+                "frames_per_s": round(batch_frames / (now - t_batch), 2),
                 "episode_return": mean_or_nan(returns), "episode_length": mean_or_nan(lengths), "episodes": len(returns),
+                **(body_returns if co_bodies else {}),
                 "lr": lr,
-                # The batch's, not the env spec's: a batch transform may add its own (tracking).
-                **{f"info/{name}": value.float().mean().item()
-                   for name, value in data["next"].get(INFO, {}).items()},
+                **{f"info/{name}": torch.cat([part["next", INFO, name].float().reshape(-1) for part in parts]).mean().item()
+                   for name in sorted(info_names)},
                 **{f"loss/{name}": mean_or_nan(figures[name]) for name in (*LOSS_FIGURES, "grad_norm")},
             }
             logger.log(row)
             if batches % cfg.checkpoint_every == 0 or frames >= cfg.total_frames:
                 checkpoint()
-            bar.update(data.numel())
+            bar.update(batch_frames)
             bar.set_postfix(fps=f"{row['frames_per_s']:.0f}", ret=f"{last_return:.3g}", refresh=False)
             t_batch = time.perf_counter()
     finally:
         bar.close()
-        collector.shutdown(close_env=bool(workers))  # the workers' envs are the collector's own
+        for collector in collectors:
+            collector.shutdown(close_env=bool(workers))  # the workers' envs are the collector's own
     process_fps = (frames - start_frames) / max(time.perf_counter() - t_process, 1e-9)
     return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": process_fps,
             "checkpoint": ckpt_path, "csv": logger.csv_path}
