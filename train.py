@@ -5,6 +5,7 @@
     python train.py mode=unn task=tennis robot=kuka           # a UNN with Kuka's pretrained modules
     python train.py mode=hcl task=tennis                      # a UNN on the HCL virtual paddle
     python train.py mode=unn_transfer task=tennis robot=berkeley_blue mode.task_module=PATH
+    python train.py mode=unn task=tennis robot=kuka +robot@co_limbs.arm=generic3   # one UNN, two bodies
     python train.py hydra.run.dir=outputs/run1                # resumes outputs/run1 if it has a checkpoint
 
 A run folder gets ``checkpoint.pt``, ``progress.csv``, ``learning_curve.png``, ``eval.json``

@@ -106,6 +106,7 @@ TENNIS = ["task=tennis", "mode=unn", "robot=kuka", "env.batch_size=4", "ppo.fram
 def test_co_limbs_config_gives_the_second_bodys_robots():
     settings = settings_from_overrides([*TENNIS, "+robot@co_limbs.arm=generic3"])
     assert settings.robots["arm"].name == "kuka" and settings.co_robots["arm"].name == "generic3"
+    assert settings.robot_names == "kuka + generic3"
     assert settings_from_overrides(TENNIS).co_robots is None
 
 
@@ -113,6 +114,7 @@ def test_co_limbs_config_gives_the_second_bodys_robots():
     (["+robot@co_limbs.hand=generic3"], "co_limbs.hand"),
     (["+robot@co_limbs.arm=leg_type1"], "invalid config co_limbs"),
     (["+robot@co_limbs.arm=generic3", "mode=ppo"], "mode=unn"),
+    (["+robot@co_limbs.arm=generic3", "ppo.collector_workers=2"], "ppo.collector_workers: 2"),
     (["+robot@co_limbs.arm=generic3", "env.batch_size=3", "ppo.frames_per_batch=63", "ppo.minibatch_size=21"],
      "env.batch_size: 3"),
 ])

@@ -52,8 +52,12 @@ class Settings:
 
     @property
     def robot_names(self) -> str:
-        """The robots, limb by limb, for names and titles (``kuka`` or ``kuka-berkeley_blue``)."""
-        return "-".join(config.name for config in self.robots.values())
+        """The robots, limb by limb, for names and titles (``kuka`` or ``kuka-berkeley_blue``; a
+        co-trained run's second body after a ``+``)."""
+        names = "-".join(config.name for config in self.robots.values())
+        if self.co_robots:
+            names += " + " + "-".join(config.name for config in self.co_robots.values())
+        return names
 
 
 def _parse_robot(node: DictConfig, where: str) -> RobotConfig:
@@ -116,6 +120,9 @@ def check_config(cfg: DictConfig) -> Settings:
                           f"of env.batch_size {settings.env.batch_size}")
     if mode_name == "primitive" and task_name != "reacher":
         raise ConfigError(f"invalid config task.name: mode primitive trains on the reacher task, not {task_name!r}")
+    if co_robots is not None and settings.ppo.collector_workers:
+        raise ConfigError(f"invalid config ppo.collector_workers: {settings.ppo.collector_workers}; co-training "
+                          f"(co_limbs) collects in this process, set it to 0")
     if co_robots is not None and settings.env.batch_size % 2:
         raise ConfigError(f"invalid config env.batch_size: {settings.env.batch_size}; co-training splits the "
                           f"simulations evenly between the two bodies, give an even number")
