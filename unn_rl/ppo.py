@@ -13,7 +13,8 @@ A run lives in one folder (:mod:`unn_rl.checkpoint`, :mod:`unn_rl.run_logging`):
     wandb/          the wandb run (offline unless the logger config says otherwise)
 
 Started again on the same folder it resumes from the checkpoint; the CSV then holds every logged
-batch exactly once.
+batch exactly once. A task module may train on several bodies at once (:class:`CoBody`): one
+collector per body, each batch split evenly between them, one critic on the task module's inputs.
 """
 from __future__ import annotations
 
@@ -154,6 +155,13 @@ def body_critic(actor: ProbabilisticTensorDictSequential, critic: TensorDictModu
 
     GAE values the next states too, whose effector states the collector never computed: this runs
     the body's own input modules on them first.
+
+    Args:
+        actor: the body's pipeline, with a trained stage.
+        critic: a critic on the task module's inputs (:func:`make_task_value_network`).
+
+    Returns:
+        A module that values the body's joint states and task observation.
     """
     modules = list(actor.module)
     return TensorDictSequential(*modules[:_first_trained_index(modules)], critic)
@@ -205,7 +213,15 @@ def make_loss(actor: ProbabilisticTensorDictSequential, critic: TensorDictModule
 
 
 def make_advantage(critic: TensorDictModule, cfg: PPOConfig) -> GAE:
-    """TorchRL's GAE with ``cfg``'s gamma and lambda, valuing states with ``critic``."""
+    """TorchRL's GAE with ``cfg``'s gamma and lambda.
+
+    Args:
+        critic: the module that values the states (and the next states) of a batch.
+        cfg: gamma and lambda.
+
+    Returns:
+        The advantage module, writing ``"advantage"`` and ``"value_target"``.
+    """
     # vectorized=None would silently fall back to the Python-loop estimator in torchrl 0.15.
     return GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, vectorized=True)
 
