@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from hydra import compose, initialize_config_dir
@@ -67,6 +67,18 @@ def _parse_robot(node: DictConfig, where: str) -> RobotConfig:
         raise ConfigError(f"invalid {exc}") from None
 
 
+def _limb_robots(cfg: DictConfig, section: str, task_class: type[Task], task_name: str,
+                 default: Callable[[str], RobotConfig]) -> dict[str, RobotConfig]:
+    """The robot on each of the task's limbs: ``cfg.<section>.<limb>`` where given, else ``default(limb)``."""
+    given = dict(cfg.get(section) or {})
+    unknown = sorted(set(given) - set(task_class.default_limbs))
+    if unknown and task_class.default_limbs:
+        raise ConfigError(f"invalid config {section}.{unknown[0]}: task {task_name!r} has limbs "
+                          f"{list(task_class.default_limbs)}")
+    return {limb: _parse_robot(given[limb], f"{section}.{limb}") if limb in given else default(limb)
+            for limb in task_class.default_limbs}
+
+
 def check_config(cfg: DictConfig) -> Settings:
     """Checks every section; raises ConfigError naming the first wrong key or value."""
     unknown = sorted(set(cfg.keys()) - SECTIONS)
@@ -84,20 +96,9 @@ def check_config(cfg: DictConfig) -> Settings:
     for key in task_kwargs:
         if key not in arguments:
             raise ConfigError(f"invalid config task.{key}: not an argument of {task_class.__name__} ({arguments})")
-    limbs = dict(cfg.get("limbs") or {})
-    unknown_limbs = sorted(set(limbs) - set(task_class.default_limbs))
-    if unknown_limbs and task_class.default_limbs:
-        raise ConfigError(f"invalid config limbs.{unknown_limbs[0]}: task {task_name!r} has limbs "
-                          f"{list(task_class.default_limbs)}")
-    robots = {limb: _parse_robot(limbs[limb], f"limbs.{limb}") if limb in limbs else _parse_robot(cfg.robot, "robot")
-              for limb in task_class.default_limbs}
-    co_limbs = dict(cfg.get("co_limbs") or {})
-    unknown_co_limbs = sorted(set(co_limbs) - set(task_class.default_limbs))
-    if unknown_co_limbs:
-        raise ConfigError(f"invalid config co_limbs.{unknown_co_limbs[0]}: task {task_name!r} has limbs "
-                          f"{list(task_class.default_limbs)}")
-    co_robots = {limb: _parse_robot(co_limbs[limb], f"co_limbs.{limb}") if limb in co_limbs else robots[limb]
-                 for limb in task_class.default_limbs} if co_limbs else None
+    robots = _limb_robots(cfg, "limbs", task_class, task_name, lambda limb: _parse_robot(cfg.robot, "robot"))
+    co_robots = (_limb_robots(cfg, "co_limbs", task_class, task_name, robots.__getitem__)
+                 if cfg.get("co_limbs") else None)
     if co_robots is not None and mode_name != "unn":
         raise ConfigError(f"invalid config co_limbs: co-training trains a fresh task module (mode=unn), "
                           f"not mode {mode_name!r}; remove co_limbs")

@@ -413,8 +413,8 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
-        task = task_network or make_task_network(len(limbs), env.task.task_obs_dim, mode.command_bound,
-                                                 mode.command_space)
+        task = task_network if task_network is not None else make_task_network(
+            len(limbs), env.task.task_obs_dim, mode.command_bound, mode.command_space)
         transforms = []
         if mode.tracking_weight > 0:
             transforms.append(make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,

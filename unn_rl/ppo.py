@@ -84,7 +84,10 @@ def make_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> ValueO
         hidden: hidden layer sizes.
     """
     in_keys = observation_keys(env)
-    in_dim = sum(env.observation_spec[key].shape[-1] for key in in_keys)
+    return _tanh_value_operator(in_keys, sum(env.observation_spec[key].shape[-1] for key in in_keys), hidden)
+
+
+def _tanh_value_operator(in_keys: list, in_dim: int, hidden: Sequence[int]) -> ValueOperator:
     # torchrl's MLP concatenates its inputs along the last dimension.
     mlp = MLP(in_features=in_dim, out_features=1, num_cells=list(hidden), activation_class=torch.nn.Tanh)
     return ValueOperator(mlp, in_keys=in_keys)
@@ -104,8 +107,7 @@ def make_task_value_network(env: EnvBase, hidden: Sequence[int] = (64, 64)) -> V
     """
     limbs = [key[0] for key in env.action_keys]
     in_dim = keys.EFFECTOR_STATE_DIM * len(limbs) + env.observation_spec[keys.TASK_OBS].shape[-1]
-    mlp = MLP(in_features=in_dim, out_features=1, num_cells=list(hidden), activation_class=torch.nn.Tanh)
-    return ValueOperator(mlp, in_keys=task_in_keys(limbs))
+    return _tanh_value_operator(task_in_keys(limbs), in_dim, hidden)
 
 
 @dataclasses.dataclass
