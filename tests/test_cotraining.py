@@ -12,10 +12,11 @@ from unn_rl.envs.robot_config import load_robot_config
 from unn_rl.envs.tasks.tennis import Tennis
 from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.experiment import settings_from_overrides
-from unn_rl.modes import UNNMode, VanillaMode, make_mode_policy
+from unn_rl.modes import UNNMode, VanillaMode, make_mode_policy, task_module_contract
 from unn_rl.modules.task_module import task_in_keys
 from unn_rl.ppo import CoBody, body_critic, make_task_value_network, make_value_network, train
 from unn_rl.run_logging import make_run_logger
+from unn_rl.store import save_module
 
 FRAMES_PER_BATCH = 64
 ANALYTIC = UNNMode(output_modules="analytic")
@@ -70,6 +71,21 @@ def test_the_co_bodys_policy_trains_the_same_task_network():
     assert co_policy.stored[0].network is policy.stored[0].network
     with pytest.raises(ValueError, match="co-training"):
         make_mode_policy(VanillaMode(), env, FRAMES_PER_BATCH, task_network=policy.stored[0].network)
+
+
+def test_a_stored_task_module_starts_the_shared_network(tmp_path):
+    env = _env("kuka")
+    trained = make_mode_policy(ANALYTIC, env, FRAMES_PER_BATCH).stored[0].network
+    path = save_module(tmp_path / "tennis_task", trained, task_module_contract(env), owner_kind="task")
+    policy = make_mode_policy(UNNMode(output_modules="analytic", init_task_module=path), env, FRAMES_PER_BATCH)
+    started = policy.stored[0].network
+    assert started is not trained and all(torch.equal(a, b) for a, b in zip(started.parameters(), trained.parameters()))
+    assert all(p.requires_grad for p in policy.trainable)
+    with pytest.raises(ValueError, match=r"command_bound 1.0, the mode asks for 0.5; set mode.command_bound=1.0"):
+        make_mode_policy(UNNMode(output_modules="analytic", init_task_module=path, command_bound=0.5), env,
+                         FRAMES_PER_BATCH)
+    with pytest.raises(ConfigError, match="mode.init_task_module: no such file"):
+        settings_from_overrides([*TENNIS, f"mode.init_task_module={tmp_path / 'missing.unnmod'}"])
 
 
 def test_a_batch_holds_both_bodies_and_the_run_resumes(tmp_path):

@@ -100,7 +100,7 @@ def check_config(cfg: DictConfig) -> Settings:
     co_robots = (_limb_robots(cfg, "co_limbs", task_class, task_name, robots.__getitem__)
                  if cfg.get("co_limbs") else None)
     if co_robots is not None and mode_name != "unn":
-        raise ConfigError(f"invalid config co_limbs: co-training trains a fresh task module (mode=unn), "
+        raise ConfigError(f"invalid config co_limbs: co-training trains a task module (mode=unn), "
                           f"not mode {mode_name!r}; remove co_limbs")
     mode = load_section("mode", cfg.mode, MODES[mode_name])
     if isinstance(mode, HCLMode):

@@ -8,7 +8,8 @@ mode                   what is trained                                          
 ``ppo``                the vanilla baseline, whole (3 x 128, tanh)                none
 ``ppo_transfer``       a trained baseline on a new robot: hidden layers frozen,   none
                        input and output layers re-learned
-``unn``                a task module, with a robot's frozen modules               pretrained / analytic
+``unn``                a task module (fresh, or from ``init_task_module``), with  pretrained / analytic
+                       a robot's frozen modules
 ``hcl``                a task module on the HCL virtual robot                     identities
 ``unn_transfer``       nothing at first (zero-shot evaluation), then optionally   pretrained / analytic
                        the robot modules for a fraction of the original budget,
@@ -41,7 +42,7 @@ from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modules.analytic_output import make_analytic_output_module
 from unn_rl.modules.networks import PRIORS, GaussianMLP, build_network
 from unn_rl.modules.output_module import output_contract
-from unn_rl.modules.task_module import make_task_network, task_contract
+from unn_rl.modules.task_module import command_space_of, make_task_network, task_contract
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline
@@ -170,21 +171,27 @@ class FreshTaskModule(CommandTracking):
 
 @dataclasses.dataclass
 class UNNMode(FreshTaskModule):
-    """``mode=unn``: a fresh task module trained with the robot's frozen modules.
+    """``mode=unn``: a task module trained with the robot's frozen modules.
 
     Attributes:
         output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
             squares) or a folder holding ``<robot>_output.unnmod``.
+        init_task_module: a stored task module to start from (a warm start, e.g. one trained on one
+            body, co-trained on two with ``co_limbs``); None trains a fresh one. Its command bound
+            and space must be the mode's.
         command_bound, command_space, squeeze_weight, unrealised_weight, tracking_weight, alpha,
             angular_weight: see :class:`FreshTaskModule`.
     """
 
     name: str = "unn"
     output_modules: str = "pretrained"
+    init_task_module: str | None = None
 
     def __post_init__(self):
         super().__post_init__()
         _check_source(self.output_modules)
+        if self.init_task_module is not None:
+            _check_file(self.init_task_module, "init_task_module")
 
 
 @dataclasses.dataclass
@@ -413,8 +420,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
-        task = task_network if task_network is not None else make_task_network(
-            len(limbs), env.task.task_obs_dim, mode.command_bound, mode.command_space)
+        task = task_network if task_network is not None else _initial_task_network(mode, env)
         transforms = []
         if mode.tracking_weight > 0:
             transforms.append(make_residual_reward(env, mode.alpha, mode.angular_weight, weight=mode.tracking_weight,
@@ -448,6 +454,20 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
     trainable = [p for m in limbs for p in m.output.parameters()]
     transform = make_residual_reward(env, mode.alpha, mode.angular_weight) if residual else None
     return ModePolicy(actor, keys.OUTPUT_STAGE, trainable, _stored_outputs(env, limbs), batch_transform=transform)
+
+
+def _initial_task_network(mode: UNNMode | HCLMode, env: UNNEnv) -> GaussianMLP:
+    """A fresh task network, or the stored one ``mode.init_task_module`` names, checked against the mode."""
+    n_limbs = len(env.limbs)
+    if getattr(mode, "init_task_module", None) is None:
+        return make_task_network(n_limbs, env.task.task_obs_dim, mode.command_bound, mode.command_space)
+    task = load_module(mode.init_task_module, task_module_contract(env))
+    stored = {"command_bound": task.output_bound, "command_space": command_space_of(task, n_limbs)}
+    for field, value in stored.items():
+        if value != getattr(mode, field):
+            raise ValueError(f"mode.init_task_module {mode.init_task_module!r} was trained with {field} {value!r}, "
+                             f"the mode asks for {getattr(mode, field)!r}; set mode.{field}={value}")
+    return task
 
 
 def _chained(transforms: list[Callable[[TensorDictBase], TensorDictBase]]):
