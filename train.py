@@ -10,7 +10,7 @@
 
 A run folder gets ``checkpoint.pt``, ``progress.csv``, ``learning_curve.png``, ``eval.json``
 (and ``eval_zero_shot.json`` for transfers), ``rollout.gif`` (a deterministic rollout), ``wandb/``, the modules it trained under
-``modules/`` and ``run_info.json`` (commit, command, wall time). See :mod:`unn_rl.modes` for what
+``modules/`` and ``run_info.json`` (commit, package versions, command, wall time). See :mod:`unn_rl.modes` for what
 each mode trains. A run folder whose ``run_info.json`` says it finished is skipped (with
 ``resume=true``), so a re-launched multirun only runs the jobs that did not finish;
 ``reevaluate=true`` evaluates finished runs again from their final checkpoints, training nothing
@@ -21,9 +21,11 @@ from __future__ import annotations
 import dataclasses
 import datetime
 import functools
+import importlib.metadata
 import json
 import logging
 import os
+import platform
 import subprocess
 import sys
 import time
@@ -44,6 +46,7 @@ from unn_rl.video import record_rollout
 
 log = logging.getLogger(__name__)
 MODULES_DIR = "modules"
+VERSIONED_PACKAGES = ("mujoco", "dm_control", "torch", "torchrl", "tensordict", "numpy")
 CO_BODY_SEED_OFFSET = 104729  # the co-body's episodes are not the first body's (as the collector workers' 7919)
 
 
@@ -70,6 +73,17 @@ def _commit() -> str:
         return out.stdout.strip() + ("-dirty" if dirty else "") if out.returncode == 0 else "unknown"
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+
+
+def _versions() -> dict[str, str]:
+    """The versions of Python and of the packages whose changes move a run's trajectory (MuJoCo's physics among them)."""
+    versions = {"python": platform.python_version()}
+    for package in VERSIONED_PACKAGES:
+        try:
+            versions[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            versions[package] = "missing"
+    return versions
 
 
 def _now() -> str:
@@ -157,8 +171,9 @@ def main(cfg: DictConfig) -> None:
                            owner_kind=stage.owner_kind, training_config={**config, "frames": result["frames"]},
                            evaluation=figures)
         log.info("stored %s", path)
-    info = {"commit": commit, "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]], "started": started,
-            "finished": _now(), "wall_s": round(time.perf_counter() - clock, 1), "frames": result["frames"]}
+    info = {"commit": commit, "versions": _versions(), "command": [os.path.basename(sys.argv[0]), *sys.argv[1:]],
+            "started": started, "finished": _now(), "wall_s": round(time.perf_counter() - clock, 1),
+            "frames": result["frames"]}
     if cfg.reevaluate:  # the training's record stays; the new evaluation is noted beside it
         info = {**previous, "reevaluated": info}
     with open(info_path, "w") as f:

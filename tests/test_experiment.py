@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -46,6 +47,7 @@ def test_report_writes_the_table_and_curves(multirun, tmp_path, capsys):
     assert (tmp_path / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     provenance = json.loads((tmp_path / "provenance.json").read_text())
     assert provenance["jobs"] == 22 and provenance["commits"] and provenance["job_wall_s_sum"] > 0
+    assert provenance["versions"]["mujoco"] == [mujoco.__version__]  # the physics a result was made with
 
 
 def test_report_of_another_metric_leaves_the_paper_out(multirun, tmp_path):

@@ -192,7 +192,7 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
 
 
 def write_report(multirun_dir: str, out: str, title: str, metric: str | None = None) -> dict[str, str]:
-    """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, commands, wall time) to ``out``.
+    """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, package versions, wall time) to ``out``.
 
     ``metric`` replaces every row's metric (see :func:`load_rows`).
     """
@@ -206,6 +206,9 @@ def write_report(multirun_dir: str, out: str, title: str, metric: str | None = N
     provenance = {
         "multirun": os.path.abspath(multirun_dir),
         "commits": sorted({i.get("commit", "unknown") for i in infos}),
+        # Each package's versions over the jobs that recorded them (train.py's run_info.json).
+        "versions": {package: sorted({i["versions"][package] for i in infos if package in i.get("versions", {})})
+                     for package in sorted({p for i in infos for p in i.get("versions", {})})},
         "jobs": len(infos),
         "job_wall_s_sum": round(sum(i.get("wall_s", 0.0) for i in infos), 1),
         "first_start": min((i["started"] for i in infos if "started" in i), default=None),
