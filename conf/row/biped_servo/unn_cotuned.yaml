@@ -16,5 +16,6 @@ row:
   name: unn_cotuned
   order: 10
   case: "UNN original, co-trained on Leg Type 1/1 and 2/2 for 30% more"
+  training: "130%"
   paper: null
   kept_of: unn_original
