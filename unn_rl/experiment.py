@@ -72,7 +72,7 @@ def _limb_robots(cfg: DictConfig, section: str, task_class: type[Task], task_nam
     """The robot on each of the task's limbs: ``cfg.<section>.<limb>`` where given, else ``default(limb)``."""
     given = dict(cfg.get(section) or {})
     unknown = sorted(set(given) - set(task_class.default_limbs))
-    if unknown and task_class.default_limbs:
+    if unknown:
         raise ConfigError(f"invalid config {section}.{unknown[0]}: task {task_name!r} has limbs "
                           f"{list(task_class.default_limbs)}")
     return {limb: _parse_robot(given[limb], f"{section}.{limb}") if limb in given else default(limb)

@@ -203,12 +203,14 @@ def write_report(multirun_dir: str, out: str, title: str, metric: str | None = N
         f.write(markdown_table(rows))
     curves_path = plot_curves(rows, os.path.join(out, "curves.png"), title)
     infos = [job["info"] for r in rows for job in r["jobs"]]
+    versions = collections.defaultdict(set)  # each package's versions over the jobs that recorded them
+    for info in infos:
+        for package, version in info.get("versions", {}).items():
+            versions[package].add(version)
     provenance = {
         "multirun": os.path.abspath(multirun_dir),
         "commits": sorted({i.get("commit", "unknown") for i in infos}),
-        # Each package's versions over the jobs that recorded them (train.py's run_info.json).
-        "versions": {package: sorted({i["versions"][package] for i in infos if package in i.get("versions", {})})
-                     for package in sorted({p for i in infos for p in i.get("versions", {})})},
+        "versions": {package: sorted(found) for package, found in sorted(versions.items())},
         "jobs": len(infos),
         "job_wall_s_sum": round(sum(i.get("wall_s", 0.0) for i in infos), 1),
         "first_start": min((i["started"] for i in infos if "started" in i), default=None),
