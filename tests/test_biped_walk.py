@@ -135,6 +135,23 @@ def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
     env.close()
 
 
+def test_speed_pays_the_forward_speed_near_its_target_as_a_gaussian():
+    target, std = 0.05, 0.02
+    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, target_speed=target, speed_std=std,
+               reward_weights={"speed": 1.0})
+    td = env.reset()
+    generator = torch.Generator().manual_seed(2)
+    paid = []
+    for _ in range(20):
+        td = _random_step(env, td, generator)
+        expected = np.exp(-(((_pelvis_velocity(env)[3] - target) / std) ** 2))
+        assert td[INFO, "speed"].item() == pytest.approx(expected, abs=1e-3)
+        assert td["reward"].flatten().item() == pytest.approx(expected, abs=1e-3)
+        paid.append(expected)
+    assert min(paid) < 0.5 < max(paid)  # speeds both near and far from the target were seen
+    env.close()
+
+
 def test_foot_contact_sensors_see_mujocos_foot_floor_contacts():
     env = _env("leg_type1", "leg_type2", planar=True)
     td = env.reset()
@@ -294,6 +311,11 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match="air_time_target must be a duration >= 0 in seconds, got -0.1"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
                   air_time_target=-0.1)
+    with pytest.raises(ValueError, match="speed_std must be a positive speed, got 0"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, speed_std=0)
+    with pytest.raises(ValueError, match="target_speed must be a finite speed, got nan"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
+                  target_speed=float("nan"))
     with pytest.raises(ValueError, match="gait_period must be a positive duration in seconds or null, got 0"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, gait_period=0)
     with pytest.raises(ValueError, match=r"gait_swing_fraction must be in \(0, 1\)"):

@@ -5,11 +5,14 @@ time_limit: 1000              # policy steps (20 s at 50 Hz)
 # Eqs. 10-13; backward (min(V_f, 0), not in the paper) at 1.0 makes forward + backward the signed speed,
 # which does not pay a pelvis rocking in place; air_time (not in the paper) pays each foot's touchdown
 # its time in the air minus air_time_target; gait (not in the paper) the share of feet whose floor
-# contact agrees with the gait clock (0 without one)
-reward_weights: {forward: 1.0, lateral: 1.0, height: 1.0, backward: 0.0, air_time: 0.0, gait: 0.0}
+# contact agrees with the gait clock (0 without one); speed (not in the paper) legged_gym's velocity
+# tracking, exp(-((V_f - target_speed) / speed_std)^2), which pays standing little
+reward_weights: {forward: 1.0, lateral: 1.0, height: 1.0, backward: 0.0, air_time: 0.0, gait: 0.0, speed: 0.0}
 air_time_target: 0.1          # s: a touchdown after less time in the air than this costs reward
 gait_period: null             # s per turn of a gait clock the task module observes (sin, cos); null: none
 gait_swing_fraction: 0.4      # share of each period the clock swings a foot (the right half a period after the left)
+target_speed: 0.15            # length units a second: the forward speed the speed term pays most for
+speed_std: 0.1                # length units a second: the speed error at which the speed term falls to exp(-1)
 # Start stance bias, the knee-back semi-folded postures the leg output modules are trained towards
 # (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}

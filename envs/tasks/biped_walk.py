@@ -115,7 +115,7 @@ class BipedWalk(Task):
     Args:
         robots: ``{"left": config, "right": config}``, leg robots.
         reward_weights: weights of ``forward``, ``lateral``, ``height``, ``backward``,
-            ``air_time`` and ``gait`` (0 if not given).
+            ``air_time``, ``gait`` and ``speed`` (0 if not given).
         time_limit: episode length in policy steps.
         posture: robot name to its preferred joint positions (radians), one per joint; straight
             (zeros) for a robot not given.
@@ -141,13 +141,15 @@ class BipedWalk(Task):
         gait_period: seconds per turn of the gait clock, observed (2 values) and followed by the
             ``gait`` term; None: no clock.
         gait_swing_fraction: the share of each period a foot should be in the air.
+        target_speed: the forward speed (length units a second) the ``speed`` term pays most for.
+        speed_std: the speed error (length units a second) at which ``speed`` falls to exp(-1).
     """
 
     name = "biped_walk"
     limb_kinds = {limb: ("leg",) for limb in LIMBS}
     default_limbs = LIMBS
     task_obs_dim = 11
-    reward_term_names = ("forward", "lateral", "height", "backward", "air_time", "gait")
+    reward_term_names = ("forward", "lateral", "height", "backward", "air_time", "gait", "speed")
     metric_names = ("distance",)
     camera_body = PELVIS
 
@@ -173,6 +175,8 @@ class BipedWalk(Task):
         air_time_target: float = 0.1,
         gait_period: float | None = None,
         gait_swing_fraction: float = 0.4,
+        target_speed: float = 0.15,
+        speed_std: float = 0.1,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -205,6 +209,11 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk gait_swing_fraction must be in (0, 1) (a share of the period), "
                              f"got {gait_swing_fraction}")
         self.gait_period, self.gait_swing_fraction = gait_period, gait_swing_fraction
+        if not np.isfinite(target_speed):
+            raise ValueError(f"biped_walk target_speed must be a finite speed, got {target_speed}")
+        if not speed_std > 0:
+            raise ValueError(f"biped_walk speed_std must be a positive speed, got {speed_std}")
+        self.target_speed, self.speed_std = target_speed, speed_std
         self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0) + (2 if gait_period else 0)
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
@@ -355,7 +364,8 @@ class BipedWalk(Task):
                 "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit))),
                 "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0)),
                 "air_time": torch.from_numpy(np.where(self._swing > 0, self._swing - self.air_time_target, 0.0).sum(1)),
-                "gait": torch.from_numpy(self._gait_agreement(physics))}
+                "gait": torch.from_numpy(self._gait_agreement(physics)),
+                "speed": torch.from_numpy(np.exp(-np.square((vel[:, 0] - self.target_speed) / self.speed_std)))}
 
     def _gait_agreement(self, physics: BatchedPhysics) -> np.ndarray:
         if not self.gait_period:
