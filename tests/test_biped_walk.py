@@ -152,6 +152,22 @@ def test_speed_pays_the_forward_speed_near_its_target_as_a_gaussian():
     env.close()
 
 
+def test_a_speed_window_pays_the_pelvis_displacement_over_its_steps():
+    window, target, std = 5, 0.05, 0.02
+    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, target_speed=target, speed_std=std,
+               speed_window=window, reward_weights={"speed": 1.0})
+    td = env.reset()
+    generator = torch.Generator().manual_seed(2)
+    xs = [env.physics.qpos[0, env.task._qpos.start]]
+    for step in range(1, 16):
+        td = _random_step(env, td, generator)
+        xs.append(env.physics.qpos[0, env.task._qpos.start])
+        steps = min(step, window)  # early in the episode: the displacement since its start
+        speed = (xs[-1] - xs[-1 - steps]) / (steps / env.control_rate)
+        assert td[INFO, "speed"].item() == pytest.approx(np.exp(-(((speed - target) / std) ** 2)), abs=1e-6)
+    env.close()
+
+
 def test_foot_contact_sensors_see_mujocos_foot_floor_contacts():
     env = _env("leg_type1", "leg_type2", planar=True)
     td = env.reset()
@@ -316,6 +332,8 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match="target_speed must be a finite speed, got nan"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
                   target_speed=float("nan"))
+    with pytest.raises(ValueError, match="speed_window must be a whole number of policy steps >= 1 or null, got 0"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, speed_window=0)
     with pytest.raises(ValueError, match="gait_period must be a positive duration in seconds or null, got 0"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, gait_period=0)
     with pytest.raises(ValueError, match=r"gait_swing_fraction must be in \(0, 1\)"):

@@ -13,6 +13,7 @@ gait_period: null             # s per turn of a gait clock the task module obser
 gait_swing_fraction: 0.4      # share of each period the clock swings a foot (the right half a period after the left)
 target_speed: 0.15            # length units a second: the forward speed the speed term pays most for
 speed_std: 0.1                # length units a second: the speed error at which the speed term falls to exp(-1)
+speed_window: null            # policy steps: the speed term's speed is the pelvis's displacement over them; null: its velocity
 # Start stance bias, the knee-back semi-folded postures the leg output modules are trained towards
 # (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}

@@ -143,6 +143,9 @@ class BipedWalk(Task):
         gait_swing_fraction: the share of each period a foot should be in the air.
         target_speed: the forward speed (length units a second) the ``speed`` term pays most for.
         speed_std: the speed error (length units a second) at which ``speed`` falls to exp(-1).
+        speed_window: policy steps over which ``speed`` measures the forward speed, as the
+            pelvis's displacement over them (over the steps so far early in an episode), so that
+            rocking in place earns what standing does; None: the pelvis's velocity at the step's end.
     """
 
     name = "biped_walk"
@@ -177,6 +180,7 @@ class BipedWalk(Task):
         gait_swing_fraction: float = 0.4,
         target_speed: float = 0.15,
         speed_std: float = 0.1,
+        speed_window: int | None = None,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -214,6 +218,10 @@ class BipedWalk(Task):
         if not speed_std > 0:
             raise ValueError(f"biped_walk speed_std must be a positive speed, got {speed_std}")
         self.target_speed, self.speed_std = target_speed, speed_std
+        if speed_window is not None and not (isinstance(speed_window, int) and speed_window >= 1):
+            raise ValueError(f"biped_walk speed_window must be a whole number of policy steps >= 1 or null, "
+                             f"got {speed_window!r}")
+        self.speed_window = speed_window
         self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0) + (2 if gait_period else 0)
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
@@ -289,6 +297,11 @@ class BipedWalk(Task):
         # Policy steps since the episode started, for the gait clock: the env's own step count
         # starts at a random offset when episodes are staggered.
         self._steps = np.zeros(batch_size)
+        # The pelvis's x at the ends of the last speed_window steps, a ring indexed by step count,
+        # and the forward speed over them.
+        if self.speed_window:
+            self._x_ring = np.zeros((batch_size, self.speed_window))
+        self._window_speed = np.zeros(batch_size)
         self._swing_offsets = np.array([LIMBS.index(limb.name) / len(LIMBS) for limb in limbs])
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
@@ -302,6 +315,8 @@ class BipedWalk(Task):
         self._last_x[ids] = 0.0
         self._on_floor[ids], self._lifted[ids], self._air_time[ids], self._swing[ids] = False, False, 0.0, 0.0
         self._steps[ids] = 0.0
+        if self.speed_window:
+            self._x_ring[ids] = qpos[:, self._qpos.start, None]
 
     def after_step(self, physics: BatchedPhysics, sensordata: np.ndarray) -> None:
         on_floor = touched_in_step(sensordata, self._touch)
@@ -310,6 +325,12 @@ class BipedWalk(Task):
         self._lifted = ~on_floor & (self._lifted | self._on_floor)
         self._air_time = np.where(self._lifted, self._air_time + _step_time(physics), 0.0)
         self._on_floor = on_floor
+        if self.speed_window:
+            x = physics.qpos[:, self._qpos.start]
+            rows, slot = np.arange(len(x)), (self._steps % self.speed_window).astype(int)
+            steps = np.minimum(self._steps + 1, self.speed_window)
+            self._window_speed = (x - self._x_ring[rows, slot]) / (steps * _step_time(physics))
+            self._x_ring[rows, slot] = x
         self._steps += 1
 
     def gait_phase(self, physics: BatchedPhysics) -> np.ndarray:
@@ -365,7 +386,11 @@ class BipedWalk(Task):
                 "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0)),
                 "air_time": torch.from_numpy(np.where(self._swing > 0, self._swing - self.air_time_target, 0.0).sum(1)),
                 "gait": torch.from_numpy(self._gait_agreement(physics)),
-                "speed": torch.from_numpy(np.exp(-np.square((vel[:, 0] - self.target_speed) / self.speed_std)))}
+                "speed": torch.from_numpy(np.exp(-np.square((self._forward_speed(vel) - self.target_speed) / self.speed_std)))}
+
+    def _forward_speed(self, vel: np.ndarray) -> np.ndarray:
+        """The forward speed the ``speed`` term pays for, in length units a second, (batch,)."""
+        return self._window_speed / self.length_unit if self.speed_window else vel[:, 0]
 
     def _gait_agreement(self, physics: BatchedPhysics) -> np.ndarray:
         if not self.gait_period:
