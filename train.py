@@ -24,6 +24,7 @@ import functools
 import importlib.metadata
 import json
 import logging
+import math
 import os
 import platform
 import subprocess
@@ -150,8 +151,12 @@ def main(cfg: DictConfig) -> None:
                            env_factories=factories, co_bodies=co_bodies)
         finally:
             logger.close()
-        log.info("trained %d frames in %d batches (%.0f frames/s%s)", result["frames"], result["batches"],
-                 result["frames_per_s"], f", resumed at {result['resumed_from']}" if result["resumed_from"] else "")
+        if math.isnan(result["frames_per_s"]):  # the checkpoint had reached ppo.total_frames already
+            log.info("training had finished: %d frames in %d batches, nothing left to train", result["frames"],
+                     result["batches"])
+        else:
+            log.info("trained %d frames in %d batches (%.0f frames/s%s)", result["frames"], result["batches"],
+                     result["frames_per_s"], f", resumed at {result['resumed_from']}" if result["resumed_from"] else "")
         plot_learning_curve(result["csv"], os.path.join(run_dir, "learning_curve.png"), title=title)
     env.close()
     for body in co_bodies:

@@ -82,6 +82,7 @@ def test_reevaluate_evaluates_finished_jobs_again_and_trains_nothing(multirun):
         assert "reevaluate=true" not in info["command"]  # the training's record is kept
         assert "reevaluate=true" in info["reevaluated"]["command"]
     assert (sweep / jobs[0] / "progress.csv").read_text() == progress  # no batch trained
+    assert "nothing left to train" in result.stdout + result.stderr and "nan frames/s" not in result.stdout + result.stderr
 
 
 def test_report_refuses_a_folder_without_jobs(tmp_path):
