@@ -301,7 +301,7 @@ class BipedWalk(Task):
         # and the forward speed over them.
         if self.speed_window:
             self._x_ring = np.zeros((batch_size, self.speed_window))
-        self._window_speed = np.zeros(batch_size)
+            self._window_speed = np.zeros(batch_size)
         self._swing_offsets = np.array([LIMBS.index(limb.name) / len(LIMBS) for limb in limbs])
 
     def initialize_episodes(self, physics: BatchedPhysics, ids: np.ndarray, rngs: list[np.random.Generator]) -> None:
