@@ -24,7 +24,6 @@ import functools
 import importlib.metadata
 import json
 import logging
-import math
 import os
 import platform
 import subprocess
@@ -151,7 +150,7 @@ def main(cfg: DictConfig) -> None:
                            env_factories=factories, co_bodies=co_bodies)
         finally:
             logger.close()
-        if math.isnan(result["frames_per_s"]):  # the checkpoint had reached ppo.total_frames already
+        if result["trained_frames"] == 0:  # the checkpoint had reached ppo.total_frames already
             log.info("training had finished: %d frames in %d batches, nothing left to train", result["frames"],
                      result["batches"])
         else:

@@ -103,6 +103,7 @@ def test_a_batch_holds_both_bodies_and_the_run_resumes(tmp_path):
     env, policy, co_body, _ = _bodies()  # as a new process would, on the same folder
     resumed = _train(tmp_path, env, policy, [co_body], batches=3)
     assert resumed["resumed_from"] == 2 * FRAMES_PER_BATCH and resumed["frames"] == 3 * FRAMES_PER_BATCH
+    assert resumed["trained_frames"] == FRAMES_PER_BATCH
 
 
 def test_co_training_refuses_what_it_cannot_combine(tmp_path):

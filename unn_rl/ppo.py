@@ -348,8 +348,10 @@ def train(
             ``episode_return/body<i>`` (0: ``env``'s).
 
     Returns:
-        ``frames``, ``batches``, ``resumed_from`` (frames, or None), ``frames_per_s`` (this
-        process's mean) and the ``checkpoint`` and ``csv`` paths.
+        ``frames``, ``batches``, ``resumed_from`` (frames, or None), ``trained_frames`` (frames
+        trained by this call: 0 when the checkpoint had reached ``cfg.total_frames``),
+        ``frames_per_s`` (this process's mean; NaN when nothing was trained) and the
+        ``checkpoint`` and ``csv`` paths.
     """
     workers = cfg.collector_workers
     if workers and (env_factories is None or len(env_factories) != workers):
@@ -409,8 +411,8 @@ def train(
     if remaining_batches == 0:
         if state is None:
             checkpoint()
-        return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": float("nan"),
-                "checkpoint": ckpt_path, "csv": logger.csv_path}
+        return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "trained_frames": 0,
+                "frames_per_s": float("nan"), "checkpoint": ckpt_path, "csv": logger.csv_path}
 
     body_frames = cfg.frames_per_batch // len(bodies)
     correlation = noise_correlation(cfg.noise_time_constant_s, env.control_rate) if cfg.noise_time_constant_s else 0.0
@@ -499,5 +501,5 @@ def train(
         for collector in collectors:
             collector.shutdown(close_env=bool(workers))  # the workers' envs are the collector's own
     process_fps = (frames - start_frames) / max(time.perf_counter() - t_process, 1e-9)
-    return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "frames_per_s": process_fps,
-            "checkpoint": ckpt_path, "csv": logger.csv_path}
+    return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "trained_frames": frames - start_frames,
+            "frames_per_s": process_fps, "checkpoint": ckpt_path, "csv": logger.csv_path}
