@@ -500,6 +500,7 @@ def train(
         bar.close()
         for collector in collectors:
             collector.shutdown(close_env=bool(workers))  # the workers' envs are the collector's own
-    process_fps = (frames - start_frames) / max(time.perf_counter() - t_process, 1e-9)
-    return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "trained_frames": frames - start_frames,
-            "frames_per_s": process_fps, "checkpoint": ckpt_path, "csv": logger.csv_path}
+    trained_frames = frames - start_frames
+    return {"frames": frames, "batches": batches, "resumed_from": resumed_from, "trained_frames": trained_frames,
+            "frames_per_s": trained_frames / max(time.perf_counter() - t_process, 1e-9), "checkpoint": ckpt_path,
+            "csv": logger.csv_path}
