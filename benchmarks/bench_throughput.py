@@ -25,7 +25,7 @@ import numpy as np
 import torch
 from mujoco import rollout
 
-from benchmarks.ppo_runs import make_tennis_env, stock_torchrl_ppo, tennis_unn_ppo
+from benchmarks.ppo_runs import make_tennis_env, stock_torchrl_ppo, table1_batch, tennis_unn_ppo
 
 
 def raw_loop(model: mujoco.MjModel, batch: int, steps: int) -> float:
@@ -114,7 +114,8 @@ def run_isolated(target, *args, threads: int | None = 1) -> dict:
 def main(argv: list[str] | None = None) -> None:
     """Command-line entry point."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--batch", type=int, default=256, help="simulations per env (the Table 1 runs' batch)")
+    parser.add_argument("--batch", type=int, default=table1_batch(),
+                        help="simulations per env (default: the Table 1 runs' env.batch_size)")
     parser.add_argument("--steps", type=int, default=300, help="policy steps for the stepping benchmarks")
     parser.add_argument("--frames", type=int, default=200_000, help="frames of our PPO training run")
     parser.add_argument("--baseline-frames", type=int, default=20_480, help="frames of the stock TorchRL PPO run")

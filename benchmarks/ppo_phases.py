@@ -2,9 +2,9 @@
 
 One command, from the repository root (nothing else running)::
 
-    python -m benchmarks.ppo_phases            # batch 256, 6 PPO batches, the first one not counted
+    python -m benchmarks.ppo_phases            # the Table 1 batch, 6 PPO batches, the first one not counted
     python -m benchmarks.ppo_phases --noise-time-constant 0.5   # correlated exploration noise
-    python -m benchmarks.ppo_phases --collector-workers 2       # two collector processes of 128 simulations
+    python -m benchmarks.ppo_phases --collector-workers 2       # two collector processes, half the batch each
 
 It builds the same parts :func:`unn_rl.ppo.train` uses (the collector over the batched env, GAE,
 ClipPPOLoss on :func:`~unn_rl.ppo.loss_actor`, Adam) and times each phase of a batch: collection,
@@ -24,7 +24,7 @@ import torch
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 
-from benchmarks.ppo_runs import make_tennis_env, table1_ppo_settings
+from benchmarks.ppo_runs import make_tennis_env, table1_batch, table1_ppo_settings
 from unn_rl.exploration import noise_correlation
 from unn_rl.modes import UNNMode, make_mode_policy
 from unn_rl.ppo import collection_policy, make_collector, make_loss, make_value_network, torch_threads
@@ -122,7 +122,8 @@ def _timed(iterable, totals: dict[str, float], name: str):
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--batch", type=int, default=256, help="simulations in the env's batch")
+    parser.add_argument("--batch", type=int, default=table1_batch(),
+                        help="simulations in the env's batch (default: the Table 1 runs' env.batch_size)")
     parser.add_argument("--batches", type=int, default=5, help="PPO batches counted (after one warm-up batch)")
     parser.add_argument("--update-threads", type=int, default=None,
                         help="torch threads of the update phases (0: the collection's 1); default: the physics threads")

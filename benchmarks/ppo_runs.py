@@ -50,6 +50,11 @@ def table1_ppo_settings(frames: int, update_threads: int) -> PPOConfig:
     return load_section("ppo", {**section, "total_frames": frames, "update_threads": update_threads}, PPOConfig)
 
 
+def table1_batch() -> int:
+    """The Table 1 experiment's ``env.batch_size``: the simulations its runs step together."""
+    return int(OmegaConf.load(TABLE1_CONFIG)["env"]["batch_size"])
+
+
 def make_tennis_env(batch: int, robot: str = "kuka", nthread: int = 2) -> UNNEnv:
     """The Tennis env of the Table 1 runs."""
     return UNNEnv(Tennis({"arm": load_robot_config(robot)}), batch_size=batch, substeps=4, nthread=nthread)
