@@ -14,7 +14,8 @@ and on the evaluation bounces.
 
 Usage (from the repository root): ``python -m benchmarks.equal_learning [--frames N]
 [--seeds 0 1 2] [--batch B] [--jobs N] [--out outputs/equal_learning]``. Finished runs are skipped when it is run
-again (``train.py`` resumes), so a re-run only reports. Writes ``summary.json`` in ``--out``.
+again (``train.py`` resumes), so a re-run only reports. Writes ``summary_batch<B>.json`` in ``--out``
+(B: the fast path's batch; the batch-1 runs serve every B).
 """
 from __future__ import annotations
 
@@ -113,7 +114,7 @@ def main(argv: list[str] | None = None) -> None:
     summary["verdict"] = "agree" if all(summary[k]["agree"] for k in ("final training return",
                                                                       "eval bounces per episode")) else "differ"
     print(f"verdict: {summary['verdict']} within seed noise")
-    with open(os.path.join(args.out, "summary.json"), "w") as f:
+    with open(os.path.join(args.out, f"summary_batch{args.batch}.json"), "w") as f:
         json.dump(summary, f, indent=1)
 
 
