@@ -73,9 +73,9 @@ def main(argv: list[str] | None = None) -> None:
     jobs, runs = {}, {}
     for name, batch in batches.items():
         folder = os.path.join(args.out, f"batch{batch}")
+        dirs = [os.path.abspath(os.path.join(folder, f"unn_original_seed{seed}")) for seed in args.seeds]
         with ThreadPoolExecutor(args.jobs) as pool:
             # list(): a failed run raises here.
-            dirs = [os.path.abspath(os.path.join(folder, f"unn_original_seed{seed}")) for seed in args.seeds]
             list(pool.map(train_run, dirs, [batch] * len(dirs), args.seeds, [args.frames] * len(dirs)))
         (row,) = load_rows(folder)
         jobs[name] = row["jobs"]
