@@ -168,8 +168,9 @@ def test_a_speed_window_pays_the_pelvis_displacement_over_its_steps():
     env.close()
 
 
-def test_foot_contact_sensors_see_mujocos_foot_floor_contacts():
-    env = _env("leg_type1", "leg_type2", planar=True)
+@pytest.mark.parametrize("sole_size", [(0.07, 0.035, 0.008), None], ids=["soles", "round_feet"])
+def test_foot_contact_sensors_see_mujocos_foot_floor_contacts(sole_size):
+    env = _env("leg_type1", "leg_type2", planar=True, sole_size=sole_size)
     td = env.reset()
     generator = torch.Generator().manual_seed(3)
     floor = env.model.geom("floor").id
@@ -179,7 +180,7 @@ def test_foot_contact_sensors_see_mujocos_foot_floor_contacts():
         for sim in range(4):
             data = env.physics.data_for(sim)
             for limb, address in zip(env.limbs, env.task._touch):
-                foot = env.model.geom_bodyid[env.model.geom(f"{limb.name}/sole").id]
+                foot = env.model.geom_bodyid[env.model.geom(f"{limb.name}/foot").id]
                 touching = any({c.geom1, c.geom2} & {floor} and foot in env.model.geom_bodyid[[c.geom1, c.geom2]]
                                for c in data.contact[:data.ncon])
                 assert (data.sensordata[address] > 0) == touching
@@ -285,9 +286,13 @@ def test_integrated_velocity_legs_start_their_servo_targets_at_the_stance():
     env.close()
 
 
-def test_stance_puts_the_lower_foot_on_the_floor():
-    env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0)
+@pytest.mark.parametrize("sole_size", [(0.07, 0.035, 0.008), None], ids=["soles", "round_feet"])
+def test_stance_puts_the_lower_foot_on_the_floor(sole_size):
+    env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0, sole_size=sole_size)
     env.reset()
+    soles = {name for name in ("left/sole", "right/sole") if mujoco.mj_name2id(
+        env.model, mujoco.mjtObj.mjOBJ_GEOM, name) >= 0}
+    assert soles == (set() if sole_size is None else {"left/sole", "right/sole"})
     data = env.physics.data_for(0)
     bottoms = [data.geom_xpos[env.model.geom(f"{limb}/foot").id][2] - env.model.geom_size[
         env.model.geom(f"{limb}/foot").id][0] for limb in ("left", "right")]
@@ -327,6 +332,9 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match="air_time_target must be a duration >= 0 in seconds, got -0.1"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
                   air_time_target=-0.1)
+    with pytest.raises(ValueError, match=r"sole_size must be 3 positive half-sizes .* or null for round feet"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
+                  sole_size=[0.07, 0.035])
     with pytest.raises(ValueError, match="speed_std must be a positive speed, got 0"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, speed_std=0)
     with pytest.raises(ValueError, match="target_speed must be a finite speed, got nan"):

@@ -128,7 +128,9 @@ class BipedWalk(Task):
             vertical; None: no tilt test.
         platform_halfwidth: the episode ends when the pelvis leaves |y| < this (m).
         reset_noise: half-range (rad) of the uniform noise added to the stance joint positions.
-        sole_size: half-sizes (m) of each foot's flat sole: length, width, thickness.
+        sole_size: half-sizes (m) of each foot's flat sole: length, width, thickness; None: no
+            sole, the leg's own foot sphere meets the floor (a round foot, whose contact with the
+            floor does not depend on how the foot is turned).
         length_unit: the length (m) the reward measures positions and speeds in.
         planar: hold the pelvis in the sagittal plane: it slides along x and z and pitches about
             y (no roll, yaw or sideways motion), which takes lateral balance out of the task.
@@ -170,7 +172,7 @@ class BipedWalk(Task):
         fall_tilt: float | None = None,
         platform_halfwidth: float = 1.0,
         reset_noise: float = 0.05,
-        sole_size: Sequence[float] = (0.07, 0.035, 0.008),
+        sole_size: Sequence[float] | None = (0.07, 0.035, 0.008),
         length_unit: float = 1.0,
         planar: bool = False,
         orientation_home: str = "stance",
@@ -226,7 +228,10 @@ class BipedWalk(Task):
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
         self.fall_fraction, self.platform_halfwidth, self.reset_noise = fall_fraction, platform_halfwidth, reset_noise
-        self.sole_size = tuple(sole_size)
+        if sole_size is not None and (len(sole_size) != 3 or not all(half > 0 for half in sole_size)):
+            raise ValueError(f"biped_walk sole_size must be 3 positive half-sizes in metres (length, width, "
+                             f"thickness) or null for round feet, got {list(sole_size)}")
+        self.sole_size = None if sole_size is None else tuple(sole_size)
         self.stances = {limb: _Stance(config, self.postures[limb], stance_depth) for limb, config in self.robots.items()}
         # The hips sit at the pelvis's underside; the lower foot starts 5 mm above the floor.
         self.start_height = max(s.height for s in self.stances.values()) + self.pelvis_size[2] + 0.005
@@ -253,20 +258,23 @@ class BipedWalk(Task):
         for limb, side in zip(LIMBS, (1.0, -1.0)):
             pelvis.add_site(name=f"{limb}_hip", pos=[0, side * self.hip_width, -self.pelvis_size[2]], size=[0.01, 0, 0])
             robots[limb] = attach_robot(arena, self.robots[limb], f"{limb}/", mount=f"{limb}_hip")
-            # A flat sole, level in the stance, under the foot: a point foot gives no support polygon.
-            stance, half = self.stances[limb], self.sole_size[2]
-            level = stance.foot_rot.T
             foot = arena.site(robots[limb].name(EFFECTOR_SITE))
-            foot.parent.add_geom(name=f"{limb}/sole", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(self.sole_size),
-                                 pos=list(np.asarray(foot.pos) + level @ [0.0, 0.0, half - stance.foot_radius]),
-                                 quat=list(matrix_to_quat(torch.from_numpy(level)).numpy()), rgba=[0.85, 0.85, 0.85, 1],
-                                 friction=[1.0, 0.01, 0.001], contype=ROBOT_CONTYPE, conaffinity=ROBOT_CONAFFINITY)
+            if self.sole_size is not None:
+                self._add_sole(foot, self.stances[limb], limb)
             add_contact_sensor(arena, _touch_sensor(limb), mujoco.mjtObj.mjOBJ_BODY, foot.parent.name,
                                mujoco.mjtObj.mjOBJ_GEOM, "floor")
         for body in arena.bodies:
             if body.name.startswith(tuple(f"{limb}/" for limb in LIMBS)) and body.geoms:
                 body.add_site(name=f"{body.name}_{_ORIGIN_SITE}", pos=[0, 0, 0], size=[0.001, 0, 0])
         return arena, robots
+
+    def _add_sole(self, foot: mujoco.MjsSite, stance: _Stance, limb: str) -> None:
+        """A flat sole under ``foot``, level in the stance: a point foot gives no support polygon."""
+        half, level = self.sole_size[2], stance.foot_rot.T
+        foot.parent.add_geom(name=f"{limb}/sole", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(self.sole_size),
+                             pos=list(np.asarray(foot.pos) + level @ [0.0, 0.0, half - stance.foot_radius]),
+                             quat=list(matrix_to_quat(torch.from_numpy(level)).numpy()), rgba=[0.85, 0.85, 0.85, 1],
+                             friction=[1.0, 0.01, 0.001], contype=ROBOT_CONTYPE, conaffinity=ROBOT_CONAFFINITY)
 
     def bind(self, model, limbs, batch_size):
         super().bind(model, limbs, batch_size)
