@@ -300,6 +300,20 @@ def test_stance_puts_the_lower_foot_on_the_floor(sole_size):
     env.close()
 
 
+def test_a_split_stance_puts_the_left_foot_ahead_of_its_hip_and_the_right_behind():
+    split, reach = 0.2, load_robot_config("leg_type2").reach
+    posture = OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "task" / "biped_walk.yaml").posture)
+    env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0, planar=True, sole_size=None,
+               stance_split=split, posture=posture)
+    env.reset()
+    data = env.physics.data_for(0)
+    for limb, ahead in (("left", split * reach), ("right", -split * reach)):
+        foot = data.geom_xpos[env.model.geom(f"{limb}/foot").id]
+        hip = data.site_xpos[env.model.site(f"{limb}_hip").id]
+        assert foot[0] - hip[0] == pytest.approx(ahead, abs=1e-3)
+    env.close()
+
+
 @pytest.mark.parametrize("home", ORIENTATION_HOMES)
 def test_level_soles_report_the_same_orientation_from_the_stance(home):
     """Both leg types stand on level soles; only from the stance does their encoding say so alike."""
@@ -335,6 +349,9 @@ def test_bad_robots_and_postures_are_refused():
     with pytest.raises(ValueError, match=r"sole_size must be 3 positive half-sizes .* or null for round feet"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
                   sole_size=[0.07, 0.035])
+    with pytest.raises(ValueError, match="stance_split .* must put the feet within reach with stance_depth 0.8, got 0.7"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")},
+                  stance_split=0.7)
     with pytest.raises(ValueError, match="speed_std must be a positive speed, got 0"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, speed_std=0)
     with pytest.raises(ValueError, match="target_speed must be a finite speed, got nan"):

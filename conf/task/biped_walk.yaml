@@ -18,6 +18,7 @@ speed_window: null            # policy steps: the speed term's speed is the pelv
 # (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}
 stance_depth: 0.8             # foot start depth under the hip, fraction of the leg's reach
+stance_split: 0.0             # feet's start offset along x, fraction of the reach: left ahead, right behind
 hip_width: 0.12               # m
 pelvis_size: [0.08, 0.16, 0.04]  # m, half length, width, height
 pelvis_mass: 4.0              # kg
@@ -25,7 +26,7 @@ fall_fraction: 0.6            # the episode ends below this fraction of the star
 fall_tilt: null               # rad: the episode ends when the pelvis tilts more than this (null: never)
 platform_halfwidth: 1.0       # m: leaving |y| < this ends the episode
 reset_noise: 0.05             # rad, uniform noise on the stance joint positions
-sole_size: [0.07, 0.035, 0.008]  # m, half length, width, thickness of each flat sole
+sole_size: [0.07, 0.035, 0.008]  # m, half length, width, thickness of each flat sole; null: round feet
 planar: false                 # true: the pelvis moves only in the sagittal x-z plane and pitches (no lateral balance)
 length_unit: 1.0              # m: the reward's unit of length (0.1: the authors' Unity scale, about 10x ours)
 orientation_home: stance      # feet's orientation encoded from the stance (sole level); straight: from the straight leg

@@ -7,11 +7,11 @@ expressed in the pelvis frame, as on the Reacher the leg modules were trained on
 sets both feet's commands (Fig. 5).
 
 Episode start: the pelvis level at the origin, each leg in its stance: the foot ``stance_depth``
-(a fraction of the leg's reach) straight under the hip, solved by IK biased towards the leg's
-``posture`` (the knee-back, semi-folded bias of paper 4.2), plus uniform joint noise; the pelvis
-height puts the lower foot on the floor. The episode terminates when the pelvis falls below
-``fall_fraction`` of its start height, tilts more than ``fall_tilt`` from level (if set) or leaves
-the platform (|y| > ``platform_halfwidth``).
+(a fraction of the leg's reach) under the hip, straight under it or ``stance_split`` ahead or
+behind, solved by IK biased towards the leg's ``posture`` (the knee-back, semi-folded bias of
+paper 4.2), plus uniform joint noise; the pelvis height puts the lower foot on the floor. The
+episode terminates when the pelvis falls below ``fall_fraction`` of its start height, tilts more
+than ``fall_tilt`` from level (if set) or leaves the platform (|y| > ``platform_halfwidth``).
 
 Effector orientation: each foot's is reported from its stance (``orientation_home="stance"``), the
 posture in which its sole lies level, not from the straight leg. A sole sits on its foot at an
@@ -82,7 +82,7 @@ def _step_time(physics: BatchedPhysics) -> float:
 
 
 class _Stance:
-    """A leg's start pose: the foot ``depth`` (fraction of the reach) straight under the hip.
+    """A leg's start pose: the foot ``depth`` (fraction of the reach) under the hip, ``forward`` ahead of it.
 
     Solved on the leg alone (its base is the hip), position only, by IK biased towards ``posture``.
 
@@ -94,13 +94,13 @@ class _Stance:
         height: hip-to-floor height that puts the foot on the floor (m).
     """
 
-    def __init__(self, config: RobotConfig, posture: np.ndarray, depth: float):
+    def __init__(self, config: RobotConfig, posture: np.ndarray, depth: float, forward: float = 0.0):
         model = build_robot_spec(config).compile()
         chain = KinematicChain(model, EFFECTOR_SITE, dtype=torch.float64)
         self.lower, self.upper = model.jnt_range[:, 0].copy(), model.jnt_range[:, 1].copy()
         start = torch.from_numpy(posture)[None]
         _, start_rot = chain(start)
-        target = torch.tensor([[0.0, 0.0, -depth * config.reach]], dtype=torch.float64)
+        target = torch.tensor([[forward * config.reach, 0.0, -depth * config.reach]], dtype=torch.float64)
         qpos = solve_ik(chain, target, start_rot, start, start, torch.from_numpy(self.lower),
                         torch.from_numpy(self.upper), orientation_weight=0.0)
         foot, rot = chain(qpos)
@@ -120,6 +120,11 @@ class BipedWalk(Task):
         posture: robot name to its preferred joint positions (radians), one per joint; straight
             (zeros) for a robot not given.
         stance_depth: the foot's start depth under the hip, as a fraction of the leg's reach.
+        stance_split: the feet's start offset along x, as a fraction of the leg's reach: the left
+            foot this far ahead of its hip (behind if negative), the right as far the other way;
+            0: both under the hips.
+            Round feet (``sole_size`` None) touch the floor at points, so only a split stance
+            stands without balancing.
         hip_width: lateral distance (m) of each hip from the pelvis centre.
         pelvis_size: half-sizes (m) of the pelvis box: length, width, height.
         pelvis_mass: kg.
@@ -165,6 +170,7 @@ class BipedWalk(Task):
         time_limit: int = 1000,
         posture: Mapping[str, Sequence[float]] | None = None,
         stance_depth: float = 0.8,
+        stance_split: float = 0.0,
         hip_width: float = 0.12,
         pelvis_size: Sequence[float] = (0.08, 0.16, 0.04),
         pelvis_mass: float = 4.0,
@@ -232,7 +238,12 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk sole_size must be 3 positive half-sizes in metres (length, width, "
                              f"thickness) or null for round feet, got {list(sole_size)}")
         self.sole_size = None if sole_size is None else tuple(sole_size)
-        self.stances = {limb: _Stance(config, self.postures[limb], stance_depth) for limb, config in self.robots.items()}
+        if not (stance_split**2 + stance_depth**2 < 1):
+            raise ValueError(f"biped_walk stance_split (a fraction of the reach) must put the feet within reach with "
+                             f"stance_depth {stance_depth}, got {stance_split}")
+        ahead = {LIMBS[0]: stance_split, LIMBS[1]: -stance_split}
+        self.stances = {limb: _Stance(config, self.postures[limb], stance_depth, ahead[limb])
+                        for limb, config in self.robots.items()}
         # The hips sit at the pelvis's underside; the lower foot starts 5 mm above the floor.
         self.start_height = max(s.height for s in self.stances.values()) + self.pelvis_size[2] + 0.005
 
