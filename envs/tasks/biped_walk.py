@@ -122,9 +122,8 @@ class BipedWalk(Task):
         stance_depth: the foot's start depth under the hip, as a fraction of the leg's reach.
         stance_split: the feet's start offset along x, as a fraction of the leg's reach: the left
             foot this far ahead of its hip (behind if negative), the right as far the other way;
-            0: both under the hips.
-            Round feet (``sole_size`` None) touch the floor at points, so only a split stance
-            stands without balancing.
+            0: both under the hips. Round feet (``sole_size`` None) touch the floor at points, so
+            only a split stance stands without balancing.
         hip_width: lateral distance (m) of each hip from the pelvis centre.
         pelvis_size: half-sizes (m) of the pelvis box: length, width, height.
         pelvis_mass: kg.
