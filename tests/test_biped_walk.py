@@ -29,6 +29,11 @@ def _env(left, right, batch_size=4, **kwargs):
     return UNNEnv(BipedWalk(robots, **kwargs), batch_size=batch_size, nthread=1)
 
 
+def _shipped_postures():
+    """The stance postures of ``conf/task/biped_walk.yaml``, robot name to joint positions."""
+    return OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "task" / "biped_walk.yaml").posture)
+
+
 def _random_step(env, td, generator):
     """One step of uniform random actions in [-1, 1] on every limb; returns the step's "next"."""
     for limb in env.limbs:
@@ -302,7 +307,7 @@ def test_stance_puts_the_lower_foot_on_the_floor(sole_size):
 
 def test_a_split_stance_puts_the_left_foot_ahead_of_its_hip_and_the_right_behind():
     split, reach = 0.2, load_robot_config("leg_type2").reach
-    posture = OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "task" / "biped_walk.yaml").posture)
+    posture = _shipped_postures()
     env = _env("leg_type1", "leg_type2", batch_size=1, reset_noise=0.0, planar=True, sole_size=None,
                stance_split=split, posture=posture)
     env.reset()
@@ -317,7 +322,7 @@ def test_a_split_stance_puts_the_left_foot_ahead_of_its_hip_and_the_right_behind
 @pytest.mark.parametrize("home", ORIENTATION_HOMES)
 def test_level_soles_report_the_same_orientation_from_the_stance(home):
     """Both leg types stand on level soles; only from the stance does their encoding say so alike."""
-    posture = OmegaConf.to_container(OmegaConf.load(Path(CONF_DIR) / "task" / "biped_walk.yaml").posture)
+    posture = _shipped_postures()
     env = _env("leg_type1", "leg_type2", batch_size=2, reset_noise=0.0, posture=posture, orientation_home=home)
     td = env.reset()
     pitch = {limb.name: make_limb_modules(limb).input(td.clone())[keys.effector_state(limb.name)][..., 6:]
