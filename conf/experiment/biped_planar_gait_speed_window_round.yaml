@@ -2,7 +2,7 @@
 # biped_planar_gait_speed_window on round feet: no flat soles, each leg's own foot sphere meets the
 # floor. A sole's contact depends on how the foot is turned, and Leg Type 1 (no ankle) turns its
 # foot otherwise than Leg Type 2 does under the same commands; a sphere's contact does not depend
-# on its turn (results/biped/README.md, "Round feet"). Two points under the hips give no support
+# on its turn (results/biped/README.md, "Round feet in a split stance"). Two points under the hips give no support
 # (doing nothing falls within 27 steps), so the feet start split, one 0.1 m ahead of its hip and
 # one behind (doing nothing then lasts 904 steps on Leg Type 1/1, 1,000 on 1/2). Not in the paper.
 # One process per seed:

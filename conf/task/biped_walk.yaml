@@ -18,7 +18,7 @@ speed_window: null            # policy steps: the speed term's speed is the pelv
 # (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}
 stance_depth: 0.8             # foot start depth under the hip, fraction of the leg's reach
-stance_split: 0.0             # feet's start offset along x, fraction of the reach: left ahead, right behind
+stance_split: 0.0             # feet's start offset along x, fraction of the reach: left ahead, right behind (negative: the other way)
 hip_width: 0.12               # m
 pelvis_size: [0.08, 0.16, 0.04]  # m, half length, width, height
 pelvis_mass: 4.0              # kg
