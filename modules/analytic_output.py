@@ -13,6 +13,15 @@ Weighting: a limb with fewer than 6 DoF cannot realise every twist, and DLS then
 least-squares best, in the metric ``W`` sets. The default ``w = 0.25`` m/rad weighs an angular
 velocity error of 1 rad/s like a linear one of 0.25 m/s: the linear part, the one tasks mostly
 need, is realised first; with w = 1 (SI units) a 5-DoF arm would trade position for rotation.
+With w = 0 the effector's orientation is free: only the linear rows are solved (a round foot,
+whose turn does not matter), and a limb of more than 3 DoF has joints to spare.
+
+Posture: spare joints (the Jacobian's null space) are pulled towards a preferred ``posture`` at
+``posture_gain`` (1/s), which keeps a redundant leg folded the way it started rather than
+drifting to a joint limit. With the bias ``b = gain (posture - q)`` the module solves for a
+correction, ``qdot = b + DLS(twist - J b)``: away from singularities the twist is still realised
+exactly and the bias moves only the spare joints; where damping sets in, the bias moves the
+effector a little too (near a straight knee, it folds the leg).
 
 Damping: away from singularities the damping l is 0 and qdot is exact (nv = 6), the weighted
 least-squares best (nv < 6) or the least-norm solution (nv > 6). It grows, up to ``damping``, only
@@ -28,6 +37,8 @@ direction) and divided by ``max_velocity`` (the env multiplies the action back).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import torch
 from tensordict.nn import TensorDictModule
 
@@ -37,6 +48,9 @@ from unn_rl.modules.kinematics import KinematicChain
 
 _QPOS = {"ball": 4, "free": 7}  # position coordinates per joint type; hinge and slide have one
 LIMIT_MARGIN = 0.1  # rad (m for a slide): the default ``limit_margin``
+# 1/s: the posture pull of a redundant leg under position-only commands; a 0.5 rad fold error
+# pulls at 1 rad/s, a sixth of the legs' max_velocity.
+POSTURE_GAIN = 2.0
 
 
 class AnalyticOutputModule(torch.nn.Module):
@@ -55,6 +69,9 @@ class AnalyticOutputModule(torch.nn.Module):
             further towards that limit. It must exceed the stopping distance: a joint at full
             speed goes on for one control step and then the servo's lag (I / kv), about 0.06 rad
             for the shipped arms at 2.5 rad/s and 50 Hz.
+        posture: preferred joint positions, one per joint (hinge and slide joints only), that the
+            spare joints are pulled towards; None: no pull.
+        posture_gain: the pull's gain (1/s); needs ``posture`` when above 0.
     """
 
     def __init__(
@@ -65,13 +82,18 @@ class AnalyticOutputModule(torch.nn.Module):
         singular_threshold: float = 0.03,
         angular_weight: float = 0.25,
         limit_margin: float = LIMIT_MARGIN,
+        posture: Sequence[float] | None = None,
+        posture_gain: float = 0.0,
     ):
         super().__init__()
-        if damping <= 0 or singular_threshold < 0 or angular_weight <= 0 or limit_margin < 0:
+        if damping <= 0 or singular_threshold < 0 or angular_weight < 0 or limit_margin < 0 or posture_gain < 0:
             raise ValueError(
-                f"need damping > 0, singular_threshold >= 0, angular_weight > 0, limit_margin >= 0; got "
-                f"{damping}, {singular_threshold}, {angular_weight}, {limit_margin}"
+                f"need damping > 0, singular_threshold >= 0, angular_weight >= 0, limit_margin >= 0, "
+                f"posture_gain >= 0; got {damping}, {singular_threshold}, {angular_weight}, {limit_margin}, "
+                f"{posture_gain}"
             )
+        if posture_gain > 0 and posture is None:
+            raise ValueError(f"posture_gain {posture_gain} needs a posture for robot {config.name!r}")
         joints = config.joints
         if len(chain.joint_names) != len(joints) or not all(
             name.endswith(j.name) for name, j in zip(chain.joint_names, joints)
@@ -101,9 +123,18 @@ class AnalyticOutputModule(torch.nn.Module):
         self.register_buffer("lower", torch.tensor(lower, dtype=dtype), persistent=False)
         self.register_buffer("upper", torch.tensor(upper, dtype=dtype), persistent=False)
         self.register_buffer("qpos_index", torch.tensor(qpos_index), persistent=False)
+        # Orientation free: the angular rows are dropped rather than weighted 0, so that a limb
+        # of more than 3 DoF gets the least-norm solution, not a singular 6-row system.
+        self.rows = 3 if self.angular_weight == 0 else 6
         self.register_buffer(
             "row_weight", torch.tensor([1.0] * 3 + [self.angular_weight] * 3, dtype=dtype), persistent=False
         )
+        self.posture_gain = float(posture_gain)
+        if posture is not None and (len(posture) != chain.nv or chain.nq != chain.nv):
+            raise ValueError(f"posture {list(posture)} of robot {config.name!r} needs one value per joint "
+                             f"({chain.nv}), and hinge or slide joints only")
+        posture = torch.zeros(chain.nv) if posture is None else torch.as_tensor(posture)
+        self.register_buffer("posture", posture.to(dtype), persistent=False)
         self.register_buffer(
             "command_scale",
             torch.tensor([keys.COMMAND_LINEAR_SCALE] * 3 + [keys.COMMAND_ANGULAR_SCALE] * 3, dtype=dtype),
@@ -119,11 +150,13 @@ class AnalyticOutputModule(torch.nn.Module):
         """Desired world-frame twist [linear (m/s), angular (rad/s)] of a command (..., 6)."""
         return command.to(self.command_scale.dtype) * self.command_scale
 
-    def _solve(self, wjac: torch.Tensor, wtwist: torch.Tensor, free: torch.Tensor) -> torch.Tensor:
+    def _solve(self, wjac: torch.Tensor, wtwist: torch.Tensor, free: torch.Tensor, bias: torch.Tensor) -> torch.Tensor:
         # Joints not free are zero columns: they are out of the solve and get qdot = 0.
         jac = wjac * free[..., None, :].to(wjac.dtype)
+        bias = torch.where(free, bias, 0.0)
+        wtwist = wtwist - torch.einsum("...ij,...j->...i", jac, bias)
         eye_v = torch.eye(self.nv, dtype=jac.dtype, device=jac.device)
-        if self.nv <= 6:
+        if self.nv <= self.rows:
             # A held joint's row of J^T J is zero; a 1 on its diagonal keeps the system regular
             # without touching the other joints (its right-hand side is zero, so its qdot is 0).
             gram = jac.transpose(-1, -2) @ jac + torch.diag_embed((~free).to(jac.dtype))
@@ -145,26 +178,27 @@ class AnalyticOutputModule(torch.nn.Module):
             damping_sq = torch.full(gram.shape[:-2], self.damping**2, dtype=gram.dtype, device=gram.device)
         # A floor of eps, not 0: the system stays regular under rounding at sigma_min ~ threshold.
         damping_sq = damping_sq.clamp_min(torch.finfo(jac.dtype).eps)[..., None, None]
-        if self.nv <= 6:
+        if self.nv <= self.rows:
             rhs = torch.einsum("...ji,...j->...i", jac, wtwist)
-            return torch.linalg.solve(gram + damping_sq * eye_v, rhs)
-        eye_6 = torch.eye(6, dtype=jac.dtype, device=jac.device)
-        y = torch.linalg.solve(gram + damping_sq * eye_6, wtwist)
-        return torch.einsum("...ji,...j->...i", jac, y)
+            return bias + torch.linalg.solve(gram + damping_sq * eye_v, rhs)
+        eye_rows = torch.eye(self.rows, dtype=jac.dtype, device=jac.device)
+        y = torch.linalg.solve(gram + damping_sq * eye_rows, wtwist)
+        return bias + torch.einsum("...ji,...j->...i", jac, y)
 
     def joint_velocity(self, command: torch.Tensor, joint_pos: torch.Tensor) -> torch.Tensor:
         """Joint velocity (..., nv) in rad/s or m/s, within the velocity and joint limits."""
         _, _, jac = self.chain.pose_and_jacobian(joint_pos)
-        wjac = jac * self.row_weight[:, None]
-        wtwist = self.twist(command) * self.row_weight
+        wjac = (jac * self.row_weight[:, None])[..., : self.rows, :]
+        wtwist = (self.twist(command) * self.row_weight)[..., : self.rows]
         q = joint_pos.to(jac.dtype)[..., self.qpos_index]
+        bias = self.posture_gain * (self.posture - q)
         at_upper = q >= self.upper - self.limit_margin
         at_lower = q <= self.lower + self.limit_margin
         free = torch.ones(q.shape, dtype=torch.bool, device=q.device)
-        qdot = self._solve(wjac, wtwist, free)
+        qdot = self._solve(wjac, wtwist, free, bias)
         blocked = (at_upper & (qdot > 0)) | (at_lower & (qdot < 0))
         if blocked.any():
-            qdot = torch.where(blocked.any(-1, keepdim=True), self._solve(wjac, wtwist, ~blocked), qdot)
+            qdot = torch.where(blocked.any(-1, keepdim=True), self._solve(wjac, wtwist, ~blocked, bias), qdot)
             # The re-solve may turn another joint near its limit towards it: hold that one too.
             qdot = torch.where((at_upper & (qdot > 0)) | (at_lower & (qdot < 0)), 0.0, qdot)
         # One factor for all joints, so the realised twist keeps the command's direction.

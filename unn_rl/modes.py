@@ -39,7 +39,7 @@ from unn_rl import keys
 from unn_rl.config import check_field
 from unn_rl.contract import StageContract
 from unn_rl.envs.unn_env import UNNEnv
-from unn_rl.modules.analytic_output import make_analytic_output_module
+from unn_rl.modules.analytic_output import POSTURE_GAIN, make_analytic_output_module
 from unn_rl.modules.networks import PRIORS, GaussianMLP, build_network
 from unn_rl.modules.output_module import output_contract
 from unn_rl.modules.task_module import command_space_of, make_task_network, task_contract
@@ -51,7 +51,10 @@ from unn_rl.squeeze import make_squeeze_penalty
 from unn_rl.store import PRETRAINED_DIR, load_module, read_module
 from unn_rl.unrealised import make_unrealised_penalty
 
-OUTPUT_SOURCES = ("pretrained", "analytic")
+# analytic_position: DLS on the effector's position alone, its orientation free (round feet), a
+# redundant limb's spare joints pulled towards the task's posture for the limb.
+OUTPUT_SOURCES = ("pretrained", "analytic", "analytic_position")
+ANALYTIC_SOURCES = ("analytic", "analytic_position")
 
 
 @dataclasses.dataclass
@@ -175,7 +178,9 @@ class UNNMode(FreshTaskModule):
 
     Attributes:
         output_modules: ``"pretrained"`` (the shipped store), ``"analytic"`` (damped least
-            squares) or a folder holding ``<robot>_output.unnmod``.
+            squares), ``"analytic_position"`` (damped least squares on the effector's position
+            only, spare joints pulled towards the task's posture; needs linear commands) or a
+            folder holding ``<robot>_output.unnmod``.
         init_task_module: a stored task module to start from (a warm start, e.g. one trained on one
             body, co-trained on two with ``co_limbs``); None trains a fresh one. Its command bound
             and space must be the mode's.
@@ -230,7 +235,7 @@ class UNNTransferMode:
         _check_file(self.task_module, "task_module")
         _check_source(self.output_modules)
         _check_fraction(self.finetune_fraction, self.original_frames)
-        check_field(self.finetune_fraction == 0 or self.output_modules != "analytic", "finetune_fraction",
+        check_field(self.finetune_fraction == 0 or self.output_modules not in ANALYTIC_SOURCES, "finetune_fraction",
                     "the analytic output module has nothing to fine-tune; use pretrained modules or fraction 0")
 
 
@@ -349,6 +354,10 @@ def _output_network(env: UNNEnv, limb, source: str):
     robot = limb.robot.config
     if source == "analytic":
         return make_analytic_output_module(limb.chain, robot, limb.name)
+    if source == "analytic_position":
+        posture = env.task.posture(limb.name)
+        return make_analytic_output_module(limb.chain, robot, limb.name, angular_weight=0.0, posture=posture,
+                                           posture_gain=0.0 if posture is None else POSTURE_GAIN)
     folder = PRETRAINED_DIR if source == "pretrained" else source
     path = os.path.join(folder, f"{robot.name}_output.unnmod")
     if not os.path.isfile(path):
@@ -356,6 +365,14 @@ def _output_network(env: UNNEnv, limb, source: str):
                                 f"with `python train.py mode=primitive robot={robot.name}`, or use "
                                 f"mode.output_modules=analytic")
     return load_module(path, robot_output_contract(limb, robot.name, env.control_rate))
+
+
+def _check_command_space(source: str, command_space: str) -> None:
+    """Refuses angular commands that ``analytic_position`` modules would drop unseen."""
+    if source == "analytic_position" and command_space != "linear":
+        raise ValueError(f"output_modules 'analytic_position' places each effector and leaves its turn free, so a "
+                         f"task module's {command_space!r} commands would lose their angular part; train the task "
+                         f"module with mode.command_space=linear, or use mode.output_modules=analytic")
 
 
 def _stored_outputs(env: UNNEnv, limbs) -> list[StoredStage]:
@@ -419,6 +436,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
             raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
+        _check_command_space(source, mode.command_space)
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
         task = task_network if task_network is not None else _initial_task_network(mode, env)
         transforms = []
@@ -437,6 +455,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
 
     task = load_module(mode.task_module, task_module_contract(env))
     if isinstance(mode, UNNTransferMode):
+        _check_command_space(mode.output_modules, command_space_of(task, len(env.limbs)))
         limbs = [make_limb_modules(limb, _output_network(env, limb, mode.output_modules)) for limb in env.limbs]
         trained = keys.OUTPUT_STAGE if mode.finetune_fraction > 0 else None
         if trained and any(limb.is_virtual for limb in env.limbs):

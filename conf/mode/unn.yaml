@@ -1,7 +1,8 @@
 # A task module (the UNN) trained with the robot's frozen modules, fresh or from init_task_module;
 # stored in <run_dir>/modules/<task>_task.unnmod.
 name: unn
-output_modules: pretrained    # pretrained (modules/pretrained), analytic (DLS), or a folder of <robot>_output.unnmod
+output_modules: pretrained    # pretrained (modules/pretrained), analytic (DLS), analytic_position (DLS on position only,
+                              # spare joints pulled to task.posture; needs command_space=linear), or a folder of <robot>_output.unnmod
 init_task_module: null        # a stored task module (.unnmod) to start from, e.g. to co-train it on a second body; null: fresh
 command_bound: 1.0            # each command component within this share of the encoding's range (2 m/s, 2 rad/s)
 command_space: twist          # twist: 6-D commands; linear: each effector's linear velocity only, angular part zero

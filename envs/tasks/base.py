@@ -104,6 +104,18 @@ class Task(abc.ABC):
         """
         return None
 
+    def posture(self, limb: str) -> np.ndarray | None:
+        """The joint positions the robot modules of ``limb`` lean towards in this task, or None.
+
+        Args:
+            limb: the limb's name.
+
+        Returns:
+            One position per joint of the limb's robot (a leg's knee-back fold), or None (the
+            default): no preference.
+        """
+        return None
+
     def bind(self, model: mujoco.MjModel, limbs: list[Limb], batch_size: int) -> None:
         """Called once the arena is compiled: look up names, allocate per-batch buffers."""
         self.model, self.limbs, self.batch_size = model, limbs, batch_size

@@ -246,6 +246,9 @@ class BipedWalk(Task):
         # The hips sit at the pelvis's underside; the lower foot starts 5 mm above the floor.
         self.start_height = max(s.height for s in self.stances.values()) + self.pelvis_size[2] + 0.005
 
+    def posture(self, limb: str) -> np.ndarray:
+        return self.postures[limb]
+
     def effector_home(self, limb: str) -> np.ndarray | None:
         return self.stances[limb].qpos if self.orientation_home == "stance" else None
 

@@ -126,6 +126,9 @@ class Reacher(Task):
     def _base_height(self, config: RobotConfig) -> float:
         return 0.7 if config.kind == "leg" else 0.0
 
+    def posture(self, limb: str) -> np.ndarray:
+        return self.postures[limb]
+
     def build_arena(self):
         arena = make_arena_spec(name="reacher")
         robots = {}
