@@ -9,10 +9,11 @@ from unn_rl import keys
 from unn_rl.envs.arena import attach_robot, make_arena_spec
 from unn_rl.envs.robot_builder import EFFECTOR_SITE
 from unn_rl.envs.robot_config import available_robots, load_robot_config
-from unn_rl.modules.analytic_output import AnalyticOutputModule, make_analytic_output_module
+from unn_rl.modules.analytic_output import POSTURE_GAIN, AnalyticOutputModule, make_analytic_output_module
 from unn_rl.modules.kinematics import KinematicChain
 
 ARMS = [name for name in available_robots() if load_robot_config(name).kind == "arm"]
+LEGS = [name for name in available_robots() if load_robot_config(name).kind == "leg"]
 CONTROL_DT, PHYSICS_STEPS = 0.02, 4  # 50 Hz control over the arena's 0.005 s physics step
 # Control steps: 0.16 s of settling (the servo lag I / kv is up to 0.03 s, on the generic arms'
 # shoulders), then 0.24 s measured.
@@ -229,3 +230,59 @@ def test_output_is_finite_and_bounded_anywhere():
         action = arm.module(torch.tensor(command), torch.tensor(q), torch.zeros(n, arm.chain.nv)).numpy()
         assert np.isfinite(action).all() and np.abs(action).max() <= 1, name
         assert np.all(action[16] == 0), name
+
+
+def test_legs_are_found():
+    assert {"leg_type1", "leg_type2"} <= set(LEGS)
+
+
+@pytest.mark.parametrize("name", LEGS)
+def test_orientation_free_realises_the_linear_velocity_and_pulls_only_spare_joints(name):
+    """angular_weight 0: the linear velocity exactly, any angular command ignored; the posture pull
+    changes nothing the effector does, adding only the posture error's null-space share."""
+    leg = Arm(name)
+    q = torch.tensor(leg.good_pose())
+    jac = leg.jacobian(q.numpy())[:3]
+    velocity = jac @ (np.linspace(1.0, -0.5, leg.chain.nv) * 0.2)
+    command = torch.tensor(np.concatenate([velocity / keys.COMMAND_LINEAR_SCALE, [0.3, -0.2, 0.1]]))
+    posture = (leg.lower + leg.upper) / 2
+    free = AnalyticOutputModule(leg.chain, leg.config, angular_weight=0.0).joint_velocity(command, q).numpy()
+    pulled = AnalyticOutputModule(leg.chain, leg.config, angular_weight=0.0, posture=posture,
+                                  posture_gain=POSTURE_GAIN).joint_velocity(command, q).numpy()
+    for qdot in (free, pulled):
+        np.testing.assert_allclose(jac @ qdot, velocity, atol=1e-9)
+    # The pull's share: the posture error's gain times its projection on the null space of J
+    # (empty for a 3-DoF leg).
+    null_space = np.eye(leg.chain.nv) - np.linalg.pinv(jac) @ jac
+    np.testing.assert_allclose(pulled - free, null_space @ (POSTURE_GAIN * (posture - q.numpy())), atol=1e-9)
+    assert (np.abs(pulled - free).max() > 1e-3) == (leg.chain.nv > 3)
+
+
+@pytest.mark.parametrize("name", LEGS)
+def test_posture_pull_keeps_the_knee_from_straightening(name):
+    """10 s of a foot swinging forward and back while it rises and sinks, integrated kinematically
+    from the middle of every joint's range: without the pull the knee reaches its straight end."""
+    leg = Arm(name)
+    knee = [joint.name for joint in leg.config.joints].index("knee")
+    posture = (leg.lower + leg.upper) / 2
+    straight_steps = {}
+    for gain in (0.0, POSTURE_GAIN):
+        module = AnalyticOutputModule(leg.chain, leg.config, angular_weight=0.0, posture=posture, posture_gain=gain)
+        q, steps = torch.tensor(posture)[None], 0
+        for t in range(500):
+            velocity = torch.tensor([[0.3 * np.sin(0.05 * t), 0.0, -0.25 * np.cos(0.03 * t)]])
+            command = torch.cat([velocity / keys.COMMAND_LINEAR_SCALE, torch.zeros(1, 3)], -1)
+            q = q + module.joint_velocity(command, q) * CONTROL_DT
+            steps += int(q[0, knee] > leg.upper[knee] - module.limit_margin)
+        straight_steps[gain] = steps
+    assert straight_steps[0.0] > 0 and straight_steps[POSTURE_GAIN] == 0, straight_steps
+
+
+def test_bad_posture_settings_are_refused():
+    leg = Arm("leg_type2")
+    with pytest.raises(ValueError, match="posture_gain 2.0 needs a posture for robot 'leg_type2'"):
+        AnalyticOutputModule(leg.chain, leg.config, posture_gain=2.0)
+    with pytest.raises(ValueError, match=r"needs one value per joint \(4\)"):
+        AnalyticOutputModule(leg.chain, leg.config, posture=[0.0, 0.0, -1.0], posture_gain=2.0)
+    with pytest.raises(ValueError, match="posture_gain >= 0"):
+        AnalyticOutputModule(leg.chain, leg.config, posture=np.zeros(4), posture_gain=-1.0)

@@ -18,6 +18,7 @@ from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.biped_walk import ORIENTATION_HOMES, PELVIS, BipedWalk
 from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.modes import UNNMode, make_mode_policy
+from unn_rl.modules.analytic_output import POSTURE_GAIN, AnalyticOutputModule
 from unn_rl.pipeline import make_limb_modules
 
 LEGS = [name for name in available_robots() if load_robot_config(name).kind == "leg"]
@@ -379,6 +380,25 @@ def test_unn_drives_both_legs_with_the_shipped_modules():
     assert rollout[keys.TASK_STAGE, "sample"].shape[-1] == 2 * keys.COMMAND_DIM
     for limb in env.limbs:
         assert torch.isfinite(rollout[limb.name, keys.ACTION]).all()
+    env.close()
+
+
+def test_position_only_modules_lean_towards_the_task_posture_and_need_linear_commands():
+    """mode.output_modules=analytic_position: each leg's DLS module solves position alone and pulls
+    towards the task's posture for its robot; 6-D commands, whose turn it would drop, are refused."""
+    postures = _shipped_postures()
+    env = _env("leg_type1", "leg_type2", batch_size=2, posture=postures, sole_size=None, stance_split=0.2)
+    policy = make_mode_policy(UNNMode(output_modules="analytic_position", command_space="linear"), env, 2)
+    modules = [m for m in policy.actor.modules() if isinstance(m, AnalyticOutputModule)]
+    assert [m.chain.nv for m in modules] == [3, 4]
+    for module, robot in zip(modules, ("leg_type1", "leg_type2")):
+        assert module.rows == 3 and module.posture_gain == POSTURE_GAIN
+        np.testing.assert_allclose(module.posture.numpy(), postures[robot])
+    rollout = env.rollout(5, policy.actor, break_when_any_done=False)
+    for limb in env.limbs:
+        assert torch.isfinite(rollout[limb.name, keys.ACTION]).all()
+    with pytest.raises(ValueError, match="train the task module with mode.command_space=linear"):
+        make_mode_policy(UNNMode(output_modules="analytic_position"), env, 2)
     env.close()
 
 
