@@ -17,9 +17,11 @@ from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.biped_walk import ORIENTATION_HOMES, PELVIS, BipedWalk
 from unn_rl.envs.unn_env import INFO, UNNEnv
-from unn_rl.modes import UNNMode, make_mode_policy
+from unn_rl.modes import UNNMode, UNNTransferMode, make_mode_policy, task_module_contract
 from unn_rl.modules.analytic_output import POSTURE_GAIN, AnalyticOutputModule
+from unn_rl.modules.task_module import make_task_network
 from unn_rl.pipeline import make_limb_modules
+from unn_rl.store import save_module
 
 LEGS = [name for name in available_robots() if load_robot_config(name).kind == "leg"]
 PAIRINGS = [(left, right) for left in LEGS for right in LEGS]  # Table 2 uses Leg 1/1 and Leg 1/2
@@ -383,7 +385,7 @@ def test_unn_drives_both_legs_with_the_shipped_modules():
     env.close()
 
 
-def test_position_only_modules_lean_towards_the_task_posture_and_need_linear_commands():
+def test_position_only_modules_lean_towards_the_task_posture_and_need_linear_commands(tmp_path):
     """mode.output_modules=analytic_position: each leg's DLS module solves position alone and pulls
     towards the task's posture for its robot; 6-D commands, whose turn it would drop, are refused."""
     postures = _shipped_postures()
@@ -397,8 +399,14 @@ def test_position_only_modules_lean_towards_the_task_posture_and_need_linear_com
     rollout = env.rollout(5, policy.actor, break_when_any_done=False)
     for limb in env.limbs:
         assert torch.isfinite(rollout[limb.name, keys.ACTION]).all()
-    with pytest.raises(ValueError, match="train the task module with mode.command_space=linear"):
-        make_mode_policy(UNNMode(output_modules="analytic_position"), env, 2)
+    with pytest.raises(ValueError, match="command_space: must be 'linear' with output_modules 'analytic_position'"):
+        UNNMode(output_modules="analytic_position")
+    twist = tmp_path / "twist_task.unnmod"
+    save_module(twist, make_task_network(2, env.task.task_obs_dim), task_module_contract(env), owner_kind="task")
+    with pytest.raises(ValueError, match="commands 6-D twists, and output_modules 'analytic_position'"):
+        make_mode_policy(UNNTransferMode(task_module=str(twist), output_modules="analytic_position"), env, 2)
+    with pytest.raises(ValueError, match="finetune_fraction: the analytic output module has nothing to fine-tune"):
+        UNNTransferMode(task_module=str(twist), output_modules="analytic_position", finetune_fraction=0.3)
     env.close()
 
 

@@ -195,6 +195,9 @@ class UNNMode(FreshTaskModule):
     def __post_init__(self):
         super().__post_init__()
         _check_source(self.output_modules)
+        check_field(self.output_modules != "analytic_position" or self.command_space == "linear", "command_space",
+                    f"must be 'linear' with output_modules 'analytic_position', which places each effector and "
+                    f"leaves its turn free; got {self.command_space!r}")
         if self.init_task_module is not None:
             _check_file(self.init_task_module, "init_task_module")
 
@@ -367,14 +370,6 @@ def _output_network(env: UNNEnv, limb, source: str):
     return load_module(path, robot_output_contract(limb, robot.name, env.control_rate))
 
 
-def _check_command_space(source: str, command_space: str) -> None:
-    """Refuses angular commands that ``analytic_position`` modules would drop unseen."""
-    if source == "analytic_position" and command_space != "linear":
-        raise ValueError(f"output_modules 'analytic_position' places each effector and leaves its turn free, so a "
-                         f"task module's {command_space!r} commands would lose their angular part; train the task "
-                         f"module with mode.command_space=linear, or use mode.output_modules=analytic")
-
-
 def _stored_outputs(env: UNNEnv, limbs) -> list[StoredStage]:
     learned = [(limb, module) for limb, module in zip(env.limbs, limbs) if isinstance(module.output, GaussianMLP)]
     robots = [limb.robot.config.name for limb, _ in learned]
@@ -436,7 +431,6 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
             raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
-        _check_command_space(source, mode.command_space)
         limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
         task = task_network if task_network is not None else _initial_task_network(mode, env)
         transforms = []
@@ -455,7 +449,11 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
 
     task = load_module(mode.task_module, task_module_contract(env))
     if isinstance(mode, UNNTransferMode):
-        _check_command_space(mode.output_modules, command_space_of(task, len(env.limbs)))
+        if mode.output_modules == "analytic_position" and command_space_of(task, len(env.limbs)) != "linear":
+            # Known only once the module is read: its angular commands would be dropped unseen.
+            raise ValueError(f"mode.task_module {mode.task_module!r} commands 6-D twists, and output_modules "
+                             f"'analytic_position' leaves each effector's turn free; use mode.output_modules=analytic "
+                             f"or pretrained, or a task module trained with mode.command_space=linear")
         limbs = [make_limb_modules(limb, _output_network(env, limb, mode.output_modules)) for limb in env.limbs]
         trained = keys.OUTPUT_STAGE if mode.finetune_fraction > 0 else None
         if trained and any(limb.is_virtual for limb in env.limbs):
