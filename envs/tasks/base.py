@@ -84,6 +84,8 @@ class Task(abc.ABC):
         self.reward_weights = weights
         self.time_limit = int(time_limit)
         self.limbs: list[Limb] = []
+        # Limb name to the joint positions its robot modules lean towards; filled by the tasks that have them.
+        self.postures: dict[str, np.ndarray] = {}
 
     @abc.abstractmethod
     def build_arena(self) -> tuple[mujoco.MjSpec, dict[str, AttachedRobot]]:
@@ -111,10 +113,10 @@ class Task(abc.ABC):
             limb: the limb's name.
 
         Returns:
-            One position per joint of the limb's robot (a leg's knee-back fold), or None (the
-            default): no preference.
+            One position per joint of the limb's robot (a leg's knee-back fold), from
+            ``postures``, or None where the task gives the limb none.
         """
-        return None
+        return self.postures.get(limb)
 
     def bind(self, model: mujoco.MjModel, limbs: list[Limb], batch_size: int) -> None:
         """Called once the arena is compiled: look up names, allocate per-batch buffers."""

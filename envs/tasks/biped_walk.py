@@ -191,7 +191,6 @@ class BipedWalk(Task):
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
-        self.postures = {}
         for limb, config in self.robots.items():
             value = np.asarray(posture.get(config.name, np.zeros(config.dof)), dtype=np.float64)
             if value.shape != (config.dof,):
@@ -245,9 +244,6 @@ class BipedWalk(Task):
                         for limb, config in self.robots.items()}
         # The hips sit at the pelvis's underside; the lower foot starts 5 mm above the floor.
         self.start_height = max(s.height for s in self.stances.values()) + self.pelvis_size[2] + 0.005
-
-    def posture(self, limb: str) -> np.ndarray:
-        return self.postures[limb]
 
     def effector_home(self, limb: str) -> np.ndarray | None:
         return self.stances[limb].qpos if self.orientation_home == "stance" else None

@@ -108,7 +108,6 @@ class Reacher(Task):
         unknown = set(posture) - set(robots)
         if unknown:
             raise ValueError(f"reacher posture given for unknown limb(s) {sorted(unknown)}; limbs: {sorted(robots)}")
-        self.postures = {}
         for name, config in self.robots.items():
             value = np.asarray(posture.get(name, np.zeros(config.dof)), dtype=np.float64)
             if value.shape != (config.dof,):
@@ -125,9 +124,6 @@ class Reacher(Task):
 
     def _base_height(self, config: RobotConfig) -> float:
         return 0.7 if config.kind == "leg" else 0.0
-
-    def posture(self, limb: str) -> np.ndarray:
-        return self.postures[limb]
 
     def build_arena(self):
         arena = make_arena_spec(name="reacher")
