@@ -51,6 +51,8 @@ class GaussianMLP(nn.Module):
         prior: the kind of analytic prior the network corrects (None or ``"dls"``); attach the
             prior module with :meth:`attach_prior` before use.
         output_bound: every output lies in [-output_bound, output_bound], in (0, 1].
+        ignored_inputs: positions in the concatenated input that the network does not read (they
+            are zeroed before the first layer).
     """
 
     def __init__(
@@ -62,6 +64,7 @@ class GaussianMLP(nn.Module):
         init_log_std: float = -0.5,
         prior: str | None = None,
         output_bound: float = 1.0,
+        ignored_inputs: tuple[int, ...] = (),
     ):
         super().__init__()
         if prior not in PRIORS:
@@ -75,6 +78,13 @@ class GaussianMLP(nn.Module):
         self.prior_kind = prior
         self.prior: nn.Module | None = None
         self.mlp = make_mlp(sum(self.in_dims), out_dim, self.hidden, activation)
+        self.ignored_inputs = tuple(sorted(int(i) for i in ignored_inputs))
+        if any(not 0 <= i < sum(self.in_dims) for i in self.ignored_inputs):
+            raise ValueError(f"ignored_inputs {self.ignored_inputs} must lie in [0, {sum(self.in_dims)})")
+        read = torch.ones(sum(self.in_dims))
+        read[list(self.ignored_inputs)] = 0.0
+        # Not in the state dict: the architecture holds it, so stored networks keep loading.
+        self.register_buffer("_read", read, persistent=False)
         self.log_std = nn.Parameter(torch.full((out_dim,), float(init_log_std)))
         # A small last layer starts every policy near the centre of its output range.
         with torch.no_grad():
@@ -86,7 +96,7 @@ class GaussianMLP(nn.Module):
         """What :func:`build_network` needs to rebuild this network."""
         return {"class": "GaussianMLP", "in_dims": list(self.in_dims), "out_dim": self.out_dim,
                 "hidden": list(self.hidden), "activation": self.activation, "prior": self.prior_kind,
-                "output_bound": self.output_bound}
+                "output_bound": self.output_bound, "ignored_inputs": list(self.ignored_inputs)}
 
     def attach_prior(self, prior: nn.Module) -> GaussianMLP:
         """Gives the network its prior module (taking the network's inputs, returning actions in [-1, 1])."""
@@ -98,7 +108,8 @@ class GaussianMLP(nn.Module):
 
     def loc(self, *inputs: torch.Tensor) -> torch.Tensor:
         """Pre-tanh mean of the output."""
-        loc = self.mlp(torch.cat(inputs, dim=-1))
+        x = torch.cat(inputs, dim=-1)
+        loc = self.mlp(x * self._read if self.ignored_inputs else x)
         if self.prior_kind is not None:
             if self.prior is None:
                 raise RuntimeError(f"network with a {self.prior_kind!r} prior used before attach_prior()")
@@ -133,4 +144,5 @@ def build_network(architecture: dict[str, Any]) -> nn.Module:
         raise ValueError(f"unknown network class {cls!r} in architecture {architecture}")
     # Modules stored before bounds existed have none: their outputs span [-1, 1].
     return GaussianMLP(tuple(arch["in_dims"]), arch["out_dim"], tuple(arch["hidden"]), arch["activation"],
-                       prior=arch.get("prior"), output_bound=arch.get("output_bound", 1.0))
+                       prior=arch.get("prior"), output_bound=arch.get("output_bound", 1.0),
+                       ignored_inputs=tuple(arch.get("ignored_inputs", ())))

@@ -33,7 +33,7 @@ def task_contract(limbs: Sequence[str], owner: str, task_obs_dim: int, control_r
 
 
 def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.0,
-                      command_space: str = "twist") -> GaussianMLP:
+                      command_space: str = "twist", observe_turn: bool = True) -> GaussianMLP:
     """A fresh task network.
 
     Args:
@@ -44,6 +44,8 @@ def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.
             :data:`unn_rl.keys.COMMAND_ANGULAR_SCALE` rad/s at 1).
         command_space: ``"twist"`` (the whole 6-D command) or ``"linear"`` (the linear velocity
             only, the angular part zero); see :data:`unn_rl.keys.COMMAND_SPACES`.
+        observe_turn: whether it reads each effector state's orientation encoding; False leaves
+            those inputs unread.
 
     Returns:
         The network, its outputs the limbs' commands (in that space) concatenated.
@@ -51,7 +53,26 @@ def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.
     if command_space not in keys.COMMAND_SPACES:
         raise ValueError(f"unknown command space {command_space!r}; command spaces are {sorted(keys.COMMAND_SPACES)}")
     return GaussianMLP((keys.EFFECTOR_STATE_DIM,) * n_limbs + (task_obs_dim,),
-                       keys.COMMAND_SPACES[command_space] * n_limbs, hidden=TASK_HIDDEN, output_bound=command_bound)
+                       keys.COMMAND_SPACES[command_space] * n_limbs, hidden=TASK_HIDDEN, output_bound=command_bound,
+                       ignored_inputs=() if observe_turn else _turn_inputs(n_limbs))
+
+
+def _turn_inputs(n_limbs: int) -> tuple[int, ...]:
+    """Where each effector state's orientation encoding sits in a task network's input."""
+    return tuple(limb * keys.EFFECTOR_STATE_DIM + k for limb in range(n_limbs) for k in keys.EFFECTOR_TURN)
+
+
+def observes_turn(network: GaussianMLP, n_limbs: int) -> bool:
+    """Whether a task network reads its effectors' orientation encodings (so a stored module keeps it).
+
+    Raises:
+        ValueError: it leaves some of them unread, or other inputs: no :func:`make_task_network` made it.
+    """
+    ignored = network.ignored_inputs
+    if ignored not in ((), _turn_inputs(n_limbs)):
+        raise ValueError(f"a task network of {n_limbs} effectors leaves inputs {list(ignored)} unread; "
+                         f"a task network reads them all or all but the orientation encodings {list(_turn_inputs(n_limbs))}")
+    return not ignored
 
 
 def command_space_of(network: GaussianMLP, n_limbs: int) -> str:

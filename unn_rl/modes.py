@@ -42,7 +42,7 @@ from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modules.analytic_output import POSTURE_GAIN, make_analytic_output_module
 from unn_rl.modules.networks import PRIORS, GaussianMLP, build_network
 from unn_rl.modules.output_module import output_contract
-from unn_rl.modules.task_module import command_space_of, make_task_network, task_contract
+from unn_rl.modules.task_module import command_space_of, make_task_network, observes_turn, task_contract
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline
@@ -151,6 +151,10 @@ class FreshTaskModule(CommandTracking):
         command_space: ``"twist"`` (the whole 6-D command) or ``"linear"`` (each effector's linear
             velocity only, the angular part zero: for limbs whose output modules were trained to
             place the effector, not to turn it, the legs). Stored with the module.
+        observe_turn: whether the task module reads each effector state's orientation encoding;
+            false leaves it unread, for effectors whose turn the task does not depend on (round
+            feet), where it reports only how a body reaches a point, which differs from body to
+            body. Stored with the module.
         squeeze_weight: reward per m/s of two effectors' commanded stretch that they do not carry
             out (:mod:`unn_rl.squeeze`); 0 trains without it. Needs a task of two effectors.
         unrealised_weight: reward per m/s of command the effectors do not carry out, every
@@ -160,6 +164,7 @@ class FreshTaskModule(CommandTracking):
 
     command_bound: float = 1.0
     command_space: str = "twist"
+    observe_turn: bool = True
     squeeze_weight: float = 0.0
     unrealised_weight: float = 0.0
 
@@ -183,7 +188,7 @@ class UNNMode(FreshTaskModule):
             folder holding ``<robot>_output.unnmod``.
         init_task_module: a stored task module to start from (a warm start, e.g. one trained on one
             body, co-trained on two with ``co_limbs``); None trains a fresh one. Its command bound
-            and space must be the mode's.
+            and space, and whether it observes turns, must be the mode's.
         command_bound, command_space, squeeze_weight, unrealised_weight, tracking_weight, alpha,
             angular_weight: see :class:`FreshTaskModule`.
     """
@@ -477,9 +482,11 @@ def _initial_task_network(mode: UNNMode | HCLMode, env: UNNEnv) -> GaussianMLP:
     """A fresh task network, or the stored one ``mode.init_task_module`` names, checked against the mode."""
     n_limbs = len(env.limbs)
     if getattr(mode, "init_task_module", None) is None:
-        return make_task_network(n_limbs, env.task.task_obs_dim, mode.command_bound, mode.command_space)
+        return make_task_network(n_limbs, env.task.task_obs_dim, mode.command_bound, mode.command_space,
+                                 mode.observe_turn)
     task = load_module(mode.init_task_module, task_module_contract(env))
-    stored = {"command_bound": task.output_bound, "command_space": command_space_of(task, n_limbs)}
+    stored = {"command_bound": task.output_bound, "command_space": command_space_of(task, n_limbs),
+              "observe_turn": observes_turn(task, n_limbs)}
     for field, value in stored.items():
         if value != getattr(mode, field):
             raise ValueError(f"mode.init_task_module {mode.init_task_module!r} was trained with {field} {value!r}, "
