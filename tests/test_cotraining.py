@@ -84,6 +84,9 @@ def test_a_stored_task_module_starts_the_shared_network(tmp_path):
     with pytest.raises(ValueError, match=r"command_bound 1.0, the mode asks for 0.5; set mode.command_bound=1.0"):
         make_mode_policy(UNNMode(output_modules="analytic", init_task_module=path, command_bound=0.5), env,
                          FRAMES_PER_BATCH)
+    with pytest.raises(ValueError, match=r"observe_turn True, the mode asks for False; set mode.observe_turn=True"):
+        make_mode_policy(UNNMode(output_modules="analytic", init_task_module=path, observe_turn=False), env,
+                         FRAMES_PER_BATCH)
     with pytest.raises(ConfigError, match="mode.init_task_module: no such file"):
         settings_from_overrides([*TENNIS, f"mode.init_task_module={tmp_path / 'missing.unnmod'}"])
 

@@ -21,7 +21,7 @@ from unn_rl.modules.output_module import (
     make_output_network,
     output_contract,
 )
-from unn_rl.modules.task_module import command_space_of, make_task_network, task_contract, task_in_keys
+from unn_rl.modules.task_module import command_space_of, make_task_network, observes_turn, task_contract, task_in_keys
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
 from unn_rl.pipeline import make_limb_modules, make_unn_pipeline, make_vanilla_pipeline, ppo_keys
@@ -148,6 +148,35 @@ def test_a_linear_task_module_commands_no_rotation_trained_frozen_and_stored(tra
     assert command_space_of(loaded, 2) == "linear"
     reloaded = make_unn_pipeline(limbs, loaded, trained=None, keep_intermediate=True)(td.clone())
     torch.testing.assert_close(reloaded["right", "command"], out["right", "command"])
+    env.close()
+
+
+def test_a_turn_blind_task_module_ignores_the_orientation_encodings_and_keeps_that_stored(tmp_path):
+    env = make_env(ARM_SETS["two_different"])
+    blind, seeing = (make_task_network(2, env.task.task_obs_dim, observe_turn=flag) for flag in (False, True))
+    td = env.reset()
+    limbs = [make_limb_modules(limb) for limb in env.limbs]
+    states = make_unn_pipeline(limbs, seeing, trained=None, keep_intermediate=True)(td.clone())
+    inputs = [states.get(key) for key in task_in_keys(["left", "right"])]
+    turned = [x.clone() for x in inputs]
+    for x in turned[:2]:
+        x[..., keys.EFFECTOR_TURN] += 0.7
+    with torch.no_grad():
+        assert torch.equal(blind.loc(*turned), blind.loc(*inputs))
+        assert not torch.allclose(seeing.loc(*turned), seeing.loc(*inputs))
+        moved = [x.clone() for x in inputs]
+        moved[0][..., 0] += 0.7  # a position is still read
+        assert not torch.allclose(blind.loc(*moved), blind.loc(*inputs))
+    assert (observes_turn(blind, 2), observes_turn(seeing, 2)) == (False, True)
+    contract = task_contract(["left", "right"], "reacher", env.task.task_obs_dim, env.control_rate)
+    loaded = load_module(save_module(tmp_path / "blind", blind, contract, owner_kind="task"), contract)
+    assert not observes_turn(loaded, 2)
+    with torch.no_grad():
+        torch.testing.assert_close(loaded.loc(*turned), blind.loc(*inputs))
+    with pytest.raises(ValueError, match=r"leaves inputs \[0\] unread"):
+        observes_turn(GaussianMLP((9, 9, env.task.task_obs_dim), 12, ignored_inputs=(0,)), 2)
+    with pytest.raises(ValueError, match="ignored_inputs"):
+        GaussianMLP((9,), 6, ignored_inputs=(9,))
     env.close()
 
 
