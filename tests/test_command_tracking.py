@@ -76,3 +76,22 @@ def test_limit_columns_name_each_limited_joint_and_count_the_simulations_at_an_e
     # The ankle's range is [0, 150] degrees: 0 is its lower end.
     assert figures["right/ankle at a limit"].item() == 1.0
     assert figures["right/hip_pitch at a limit"].item() == 0.0
+
+
+def test_state_columns_give_each_effectors_mean_state_and_command_before_the_joints():
+    torch.manual_seed(0)
+    overrides = ["task=biped_walk", "robot=leg_type1", "+robot@limbs.right=leg_type2", "mode=unn", "env.nthread=1"]
+    table = command_tracking(overrides, steps=1, batch=2, windows=[0], states=True, limits=True)
+    header, _, row = table.splitlines()
+    names = [cell.strip() for cell in header.strip("|").split("|")]
+    values = dict(zip(names[1:], (float(cell) for cell in row.strip("|").split("|")[1:])))
+    parts = [f"{part} {axis}" for part in ("position", "turn", "command (m/s)") for axis in "xyz"]
+    first = names.index("left: position x")
+    assert names[first:first + 18] == [f"{limb}: {part}" for limb in ("left", "right") for part in parts]
+    assert names[first + 18] == "left/hip_pitch at a limit"
+    # One step from the stance: each foot hangs under its hip, its orientation encoding near zero
+    # (task.orientation_home is the stance), its command within the encoding's range.
+    for limb in ("left", "right"):
+        assert -0.5 < values[f"{limb}: position z"] < -0.2
+        assert all(abs(values[f"{limb}: turn {axis}"]) < 0.2 for axis in "xyz")
+        assert all(abs(values[f"{limb}: command (m/s) {axis}"]) <= keys.COMMAND_LINEAR_SCALE for axis in "xyz")

@@ -13,6 +13,10 @@ held to its angular commands), Eq. 15's tracking value (:mod:`unn_rl.recovery`, 
 the line between them, commanded and reached (the *stretch*: holding one object, a commanded
 stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics;
 with ``--per-limb``, the six speed figures of each effector alone after them; with ``--limits``,
+with ``--states``, each effector's mean state as the task module reads it (its position and
+orientation encoding, components along the limb base's axes) and its mean commanded linear
+velocity, before the joint columns (a task module that reads a body-specific part of a state,
+such as how a leg turns its foot to put it somewhere, commands another body otherwise); ``--limits``,
 last, for each limited joint the share of simulations in which it ends the step within
 :data:`~unn_rl.modules.analytic_output.LIMIT_MARGIN` (the margin inside which the analytic output
 module holds a joint) of an end of its range: a joint at a limit cannot carry out a command that
@@ -22,7 +26,7 @@ Usage::
 
     python -m unn_rl.command_tracking experiment=dual_arm_table3 +row=dual_arm/hcl_bb_0 robot=berkeley_blue \\
         mode.task_module=RUN/modules/dual_arm_raise_plank_task.unnmod [--steps 500 --batch 20 --windows 0,50,150,300]
-        [--per-limb] [--limits]
+        [--per-limb] [--states] [--limits]
 """
 from __future__ import annotations
 
@@ -71,6 +75,23 @@ def _speed_figures(motions: list[tuple[torch.Tensor, ...]], prefix: str = "") ->
     return {prefix + name: value for name, value in figures.items()}
 
 
+def state_figures(limb: Limb, data) -> dict[str, torch.Tensor]:
+    """A limb's mean effector position (m), orientation encoding (rad) and commanded linear velocity (m/s).
+
+    Args:
+        limb: the limb.
+        data: a policy's output holding the limb's effector state and command.
+
+    Returns:
+        ``"<limb>: position x"`` and so on, per component, in that order.
+    """
+    state, command = data[keys.effector_state(limb.name)], data[keys.command(limb.name)]
+    parts = {"position": state[..., :3], "turn": state[..., keys.EFFECTOR_TURN],
+             "command (m/s)": command[..., :3] * keys.COMMAND_LINEAR_SCALE}
+    return {f"{limb.name}: {part} {axis}": values[..., i].mean()
+            for part, values in parts.items() for i, axis in enumerate("xyz")}
+
+
 def limited_joints(env: UNNEnv, limb: Limb) -> list[tuple[str, int, float, float]]:
     """A limb's joints that have a range.
 
@@ -110,7 +131,7 @@ def limit_shares(limb: Limb, joints: list[tuple[str, int, float, float]], data) 
 
 
 def command_tracking(overrides: list[str], steps: int, batch: int, windows: list[int], seed: int = 1000,
-                     per_limb: bool = False, limits: bool = False) -> str:
+                     per_limb: bool = False, states: bool = False, limits: bool = False) -> str:
     """The Markdown table described in the module docstring.
 
     Args:
@@ -121,6 +142,7 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
         seed: the env's seed (``eval.seed``'s default: the test episodes).
         per_limb: also give the six speed figures of each effector alone (columns ``"<limb>: ..."``,
             after the task's terms).
+        states: also give, before the joints' columns, each effector's :func:`state_figures`.
         limits: also give, last, each limited joint's share of simulations at a limit (columns
             ``"<joint> at a limit"``, the joint's compiled name, which begins with its limb's).
 
@@ -152,6 +174,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
             for limb, motion in zip(effectors, motions) if per_limb else ():
                 figures.update(_speed_figures([motion], prefix=f"{limb.name}: "))
+            for limb in effectors if states else ():
+                figures.update(state_figures(limb, stepped))
             for limb, limb_joints in joints:
                 figures.update(limit_shares(limb, limb_joints, stepped))
             per_step.append(figures)
@@ -172,11 +196,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--batch", type=int, default=20)
     parser.add_argument("--windows", default="0,50,150,300", help="first step of each window")
     parser.add_argument("--per-limb", action="store_true", help="also each effector's speed figures alone")
+    parser.add_argument("--states", action="store_true", help="also each effector's mean state and linear command")
     parser.add_argument("--limits", action="store_true", help="also each limited joint's share of simulations at a limit")
     args = parser.parse_args(argv)
     torch.set_num_threads(1)
     windows = [int(w) for w in args.windows.split(",")]
-    print(command_tracking(args.overrides, args.steps, args.batch, windows, per_limb=args.per_limb, limits=args.limits))
+    print(command_tracking(args.overrides, args.steps, args.batch, windows, per_limb=args.per_limb, states=args.states,
+                           limits=args.limits))
 
 
 if __name__ == "__main__":
