@@ -59,7 +59,8 @@ def make_task_network(n_limbs: int, task_obs_dim: int, command_bound: float = 1.
 
 def _turn_inputs(n_limbs: int) -> tuple[int, ...]:
     """Where each effector state's orientation encoding sits in a task network's input."""
-    return tuple(limb * keys.EFFECTOR_STATE_DIM + k for limb in range(n_limbs) for k in keys.EFFECTOR_TURN)
+    turn = range(keys.EFFECTOR_TURN.start, keys.EFFECTOR_TURN.stop)
+    return tuple(limb * keys.EFFECTOR_STATE_DIM + k for limb in range(n_limbs) for k in turn)
 
 
 def observes_turn(network: GaussianMLP, n_limbs: int) -> bool:

@@ -28,7 +28,7 @@ class ProportionalTwist(torch.nn.Module):
 
     def forward(self, effector_state: torch.Tensor, task_obs: torch.Tensor) -> torch.Tensor:
         to_target, target_quat = task_obs[..., :3], task_obs[..., 3:7]
-        current = rotvec_to_matrix(effector_state[..., 6:9])  # relative to home, like the target
+        current = rotvec_to_matrix(effector_state[..., keys.EFFECTOR_TURN])  # relative to home, like the target
         rotation_error = matrix_to_rotvec(quat_to_matrix(target_quat) @ current.transpose(-1, -2))
         linear = self.linear_gain * to_target / keys.COMMAND_LINEAR_SCALE
         angular = self.angular_gain * rotation_error / keys.COMMAND_ANGULAR_SCALE

@@ -12,13 +12,13 @@ held to its angular commands), Eq. 15's tracking value (:mod:`unn_rl.recovery`, 
 :class:`~unn_rl.modes.CommandTracking`), for a task of two effectors their relative speed along
 the line between them, commanded and reached (the *stretch*: holding one object, a commanded
 stretch is a squeeze or a pull on it), and the mean of each of the task's reward terms and metrics;
-with ``--per-limb``, the six speed figures of each effector alone after them; with ``--limits``,
-with ``--states``, each effector's mean state as the task module reads it (its position and
+with ``--per-limb``, the six speed figures of each effector alone after them; with
+``--states``, each effector's mean state as the task module reads it (its position and
 orientation encoding, components along the limb base's axes) and its mean commanded linear
 velocity, before the joint columns (a task module that reads a body-specific part of a state,
-such as how a leg turns its foot to put it somewhere, commands another body otherwise); ``--limits``,
-last, for each limited joint the share of simulations in which it ends the step within
-:data:`~unn_rl.modules.analytic_output.LIMIT_MARGIN` (the margin inside which the analytic output
+such as how a leg turns its foot to put it somewhere, commands another body otherwise); with
+``--limits``, last, for each limited joint the share of simulations in which it ends the step
+within :data:`~unn_rl.modules.analytic_output.LIMIT_MARGIN` (the margin inside which the analytic output
 module holds a joint) of an end of its range: a joint at a limit cannot carry out a command that
 moves it further, and a stance one robot holds can drive another's joints to their ends.
 

@@ -54,7 +54,7 @@ ANY_LIMB = "limb"
 INPUT_STAGE, TASK_STAGE, OUTPUT_STAGE, VANILLA_STAGE = "input", "task", "output", "vanilla"
 
 EFFECTOR_STATE_DIM = 9
-EFFECTOR_TURN = range(6, 9)  # the orientation encoding's place in an effector state
+EFFECTOR_TURN = slice(6, 9)  # the orientation encoding's place in an effector state
 COMMAND_DIM = 6
 COMMAND_LINEAR_SCALE = 2.0  # m/s at command 1
 COMMAND_ANGULAR_SCALE = 2.0  # rad/s at command 1
