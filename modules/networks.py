@@ -77,11 +77,12 @@ class GaussianMLP(nn.Module):
         self.in_dims, self.out_dim, self.hidden, self.activation = tuple(in_dims), out_dim, tuple(hidden), activation
         self.prior_kind = prior
         self.prior: nn.Module | None = None
-        self.mlp = make_mlp(sum(self.in_dims), out_dim, self.hidden, activation)
+        n_in = sum(self.in_dims)
+        self.mlp = make_mlp(n_in, out_dim, self.hidden, activation)
         self.ignored_inputs = tuple(sorted(int(i) for i in ignored_inputs))
-        if any(not 0 <= i < sum(self.in_dims) for i in self.ignored_inputs):
-            raise ValueError(f"ignored_inputs {self.ignored_inputs} must lie in [0, {sum(self.in_dims)})")
-        read = torch.ones(sum(self.in_dims))
+        if any(not 0 <= i < n_in for i in self.ignored_inputs):
+            raise ValueError(f"ignored_inputs {self.ignored_inputs} must lie in [0, {n_in})")
+        read = torch.ones(n_in)
         read[list(self.ignored_inputs)] = 0.0
         # Not in the state dict: the architecture holds it, so stored networks keep loading.
         self.register_buffer("_read", read, persistent=False)

@@ -69,10 +69,10 @@ def observes_turn(network: GaussianMLP, n_limbs: int) -> bool:
     Raises:
         ValueError: it leaves some of them unread, or other inputs: no :func:`make_task_network` made it.
     """
-    ignored = network.ignored_inputs
-    if ignored not in ((), _turn_inputs(n_limbs)):
+    ignored, turns = network.ignored_inputs, _turn_inputs(n_limbs)
+    if ignored not in ((), turns):
         raise ValueError(f"a task network of {n_limbs} effectors leaves inputs {list(ignored)} unread; "
-                         f"a task network reads them all or all but the orientation encodings {list(_turn_inputs(n_limbs))}")
+                         f"a task network reads them all or all but the orientation encodings {list(turns)}")
     return not ignored
 
 

@@ -75,19 +75,20 @@ def _speed_figures(motions: list[tuple[torch.Tensor, ...]], prefix: str = "") ->
     return {prefix + name: value for name, value in figures.items()}
 
 
-def state_figures(limb: Limb, data) -> dict[str, torch.Tensor]:
+def state_figures(limb: Limb, data, motion: tuple[torch.Tensor, ...]) -> dict[str, torch.Tensor]:
     """A limb's mean effector position (m), orientation encoding (rad) and commanded linear velocity (m/s).
 
     Args:
         limb: the limb.
-        data: a policy's output holding the limb's effector state and command.
+        data: a policy's output holding the limb's effector state.
+        motion: the limb's :func:`_limb_motion` of ``data`` (its position and commanded velocity).
 
     Returns:
         ``"<limb>: position x"`` and so on, per component, in that order.
     """
-    state, command = data[keys.effector_state(limb.name)], data[keys.command(limb.name)]
-    parts = {"position": state[..., :3], "turn": state[..., keys.EFFECTOR_TURN],
-             "command (m/s)": command[..., :3] * keys.COMMAND_LINEAR_SCALE}
+    position, commanded, *_ = motion
+    parts = {"position": position, "turn": data[keys.effector_state(limb.name)][..., keys.EFFECTOR_TURN],
+             "command (m/s)": commanded}
     return {f"{limb.name}: {part} {axis}": values[..., i].mean()
             for part, values in parts.items() for i, axis in enumerate("xyz")}
 
@@ -174,8 +175,8 @@ def command_tracking(overrides: list[str], steps: int, batch: int, windows: list
             figures.update({name: value.float().mean() for name, value in stepped["next", INFO].items()})
             for limb, motion in zip(effectors, motions) if per_limb else ():
                 figures.update(_speed_figures([motion], prefix=f"{limb.name}: "))
-            for limb in effectors if states else ():
-                figures.update(state_figures(limb, stepped))
+            for limb, motion in zip(effectors, motions) if states else ():
+                figures.update(state_figures(limb, stepped, motion))
             for limb, limb_joints in joints:
                 figures.update(limit_shares(limb, limb_joints, stepped))
             per_step.append(figures)
