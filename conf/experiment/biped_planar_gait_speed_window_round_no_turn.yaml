@@ -1,0 +1,15 @@
+# @package _global_
+# biped_planar_gait_speed_window_round (round feet, the learned leg modules) with a task module
+# blind to the feet's turns (mode.observe_turn=false), as biped_planar_gait_speed_window_round_position_no_turn
+# is through the analytic position-only modules. Learned modules can be fine-tuned on Leg Type 1/2,
+# so this experiment has Table 2's 30% row; the PPO rows are the round-feet experiment's (same env).
+# Not in the paper. One process per seed:
+#   python train.py -m experiment=biped_planar_gait_speed_window_round_no_turn env.nthread=1 env.seed=<seed>
+defaults:
+  - biped_planar_gait_speed_window_round
+hydra:
+  sweep:
+    dir: multirun/biped_planar_gait_speed_window_round_no_turn
+  sweeper:
+    params:
+      +row: biped_no_turn/unn_original,biped_servo/unn_l12_0,biped_servo/unn_l12_30
