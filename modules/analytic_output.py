@@ -224,12 +224,24 @@ class AnalyticOutputModule(torch.nn.Module):
         return action.clamp(-1.0, 1.0).to(command.dtype)
 
 
+def position_only_module(chain: KinematicChain, config: RobotConfig,
+                         posture: Sequence[float] | None = None) -> AnalyticOutputModule:
+    """The DLS module on the effector's position alone (its turn free), spare joints pulled to ``posture``.
+
+    Args:
+        chain: forward kinematics of the limb.
+        config: the limb's robot config.
+        posture: the joint positions the spare joints lean towards (the task's); None: no pull.
+    """
+    return AnalyticOutputModule(chain, config, angular_weight=0.0, posture=posture,
+                                posture_gain=0.0 if posture is None else POSTURE_GAIN)
+
+
 def make_analytic_output_module(
     chain: KinematicChain,
     config: RobotConfig,
     limb: str,
-    damping: float = 0.05,
-    **kwargs,
+    module: AnalyticOutputModule | None = None,
 ) -> TensorDictModule:
     """The DLS output module of a limb, reading its command and joint state, writing its action.
 
@@ -237,14 +249,13 @@ def make_analytic_output_module(
         chain: forward kinematics of the limb (see :class:`AnalyticOutputModule`).
         config: the limb's robot config.
         limb: the limb's name in the key contract.
-        damping: largest DLS damping.
-        **kwargs: other :class:`AnalyticOutputModule` arguments.
+        module: the DLS module to run (e.g. :func:`position_only_module`); None: the default one.
 
     Returns:
         A module with in_keys ``[command, joint_pos, joint_vel]`` and out_keys ``[action]`` of ``limb``.
     """
     return TensorDictModule(
-        AnalyticOutputModule(chain, config, damping=damping, **kwargs),
+        AnalyticOutputModule(chain, config) if module is None else module,
         in_keys=[keys.command(limb), keys.joint_pos(limb), keys.joint_vel(limb)],
         out_keys=[keys.action(limb)],
     )

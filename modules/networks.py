@@ -12,9 +12,9 @@ architecture, so a task module keeps it on every robot it is loaded on.
 
 A network may have an analytic *prior* (residual policy learning): a module of the same inputs
 whose action, in [-1, 1], the network corrects: ``loc = atanh(PRIOR_SHRINK * prior(x)) + mlp(x)``.
-The prior is named in the architecture (``prior: "dls"``) but not stored: it depends on where the
-robot stands in the task's arena, so whoever loads the network attaches it
-(:meth:`GaussianMLP.attach_prior`).
+The prior is named in the architecture (``prior: "dls"``, or ``"dls_position"`` for damped least
+squares on the effector's position alone) but not stored: it depends on where the robot stands
+in the task's arena, so whoever loads the network attaches it (:meth:`GaussianMLP.attach_prior`).
 """
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ import torch
 from torch import nn
 
 _ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU}
-PRIORS = (None, "dls")
+PRIORS = (None, "dls", "dls_position")
 # Keeps atanh of a saturated prior finite; the network's own output can still reach +-1.
 PRIOR_SHRINK = 0.95
 
@@ -48,8 +48,8 @@ class GaussianMLP(nn.Module):
         hidden: hidden layer sizes.
         activation: hidden activation, ``"tanh"`` as in the paper.
         init_log_std: initial log standard deviation of the Gaussian head.
-        prior: the kind of analytic prior the network corrects (None or ``"dls"``); attach the
-            prior module with :meth:`attach_prior` before use.
+        prior: the kind of analytic prior the network corrects (one of :data:`PRIORS`); attach
+            the prior module with :meth:`attach_prior` before use.
         output_bound: every output lies in [-output_bound, output_bound], in (0, 1].
         ignored_inputs: positions in the concatenated input that the network does not read (they
             are zeroed before the first layer).

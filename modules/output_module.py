@@ -14,7 +14,7 @@ from tensordict.nn import TensorDictModule
 
 from unn_rl import keys
 from unn_rl.contract import StageContract
-from unn_rl.modules.analytic_output import AnalyticOutputModule
+from unn_rl.modules.analytic_output import AnalyticOutputModule, position_only_module
 from unn_rl.modules.networks import DeterministicHead, GaussianMLP
 
 OUTPUT_HIDDEN = (128, 64)
@@ -42,16 +42,43 @@ def make_output_network(nq: int, nv: int, action_dim: int, prior: str | None = N
         nq: size of the limb's joint positions.
         nv: size of its joint velocities.
         action_dim: size of its action.
-        prior: None (the paper's plain MLP) or ``"dls"`` (the MLP corrects the analytic module;
-            attach it with :func:`attach_output_prior`).
+        prior: None (the paper's plain MLP), ``"dls"`` (the MLP corrects the analytic module) or
+            ``"dls_position"`` (it corrects the position-only one); attach the prior with
+            :func:`attach_output_prior`.
     """
     return GaussianMLP((keys.COMMAND_DIM, nq, nv), action_dim, hidden=OUTPUT_HIDDEN, prior=prior)
 
 
-def attach_output_prior(network: GaussianMLP, chain, config) -> GaussianMLP:
-    """Attaches the analytic prior a network was built for, from the limb's chain in this arena."""
+def make_output_correction(nq: int, nv: int, action_dim: int, prior: str) -> GaussianMLP:
+    """A learned output network that starts as its analytic prior, to fine-tune an analytic module.
+
+    Its last layer is zero, so its correction is zero until trained and its action is the prior's
+    (times :data:`~unn_rl.modules.networks.PRIOR_SHRINK`).
+
+    Args:
+        nq, nv, action_dim: see :func:`make_output_network`.
+        prior: ``"dls"`` or ``"dls_position"``.
+    """
+    network = make_output_network(nq, nv, action_dim, prior=prior)
+    with torch.no_grad():
+        network.mlp[-1].weight.zero_()
+    return network
+
+
+def attach_output_prior(network: GaussianMLP, chain, config, posture=None) -> GaussianMLP:
+    """Attaches the analytic prior a network was built for, from the limb's chain in this arena.
+
+    Args:
+        network: a learned output network.
+        chain: the limb's forward kinematics.
+        config: the limb's robot config.
+        posture: the joint positions a ``"dls_position"`` prior pulls spare joints towards (the
+            task's, :meth:`~unn_rl.envs.tasks.base.Task.posture`); None: no pull.
+    """
     if network.prior_kind == "dls":
         network.attach_prior(AnalyticOutputModule(chain, config))
+    elif network.prior_kind == "dls_position":
+        network.attach_prior(position_only_module(chain, config, posture))
     return network
 
 

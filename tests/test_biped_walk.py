@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 from omegaconf import OmegaConf
-from torchrl.envs.utils import check_env_specs
+from torchrl.envs.utils import ExplorationType, check_env_specs, set_exploration_type
 
 from unn_rl import keys
 from unn_rl.conf import CONF_DIR
@@ -19,6 +19,7 @@ from unn_rl.envs.tasks.biped_walk import ORIENTATION_HOMES, PELVIS, BipedWalk
 from unn_rl.envs.unn_env import INFO, UNNEnv
 from unn_rl.modes import UNNMode, UNNTransferMode, make_mode_policy, task_module_contract
 from unn_rl.modules.analytic_output import POSTURE_GAIN, AnalyticOutputModule
+from unn_rl.modules.networks import PRIOR_SHRINK
 from unn_rl.modules.task_module import make_task_network
 from unn_rl.pipeline import make_limb_modules
 from unn_rl.store import save_module
@@ -405,8 +406,43 @@ def test_position_only_modules_lean_towards_the_task_posture_and_need_linear_com
     save_module(twist, make_task_network(2, env.task.task_obs_dim), task_module_contract(env), owner_kind="task")
     with pytest.raises(ValueError, match="commands 6-D twists, and output_modules 'analytic_position'"):
         make_mode_policy(UNNTransferMode(task_module=str(twist), output_modules="analytic_position"), env, 2)
-    with pytest.raises(ValueError, match="finetune_fraction: the analytic output module has nothing to fine-tune"):
-        UNNTransferMode(task_module=str(twist), output_modules="analytic_position", finetune_fraction=0.3)
+    env.close()
+
+
+def test_position_only_modules_fine_tune_through_a_correction_that_starts_at_zero(tmp_path):
+    """A transfer fine-tuning analytic_position trains a learned correction of each leg's
+    position-only module: it starts as that module (times PRIOR_SHRINK), only its parameters
+    train, and stored, it loads back from a folder with the same prior and the same actions."""
+    env = _env("leg_type1", "leg_type2", batch_size=3, posture=_shipped_postures(), sole_size=None, stance_split=0.2)
+    task_file = tmp_path / "linear_task.unnmod"
+    save_module(task_file, make_task_network(2, env.task.task_obs_dim, command_space="linear"),
+                task_module_contract(env), owner_kind="task")
+    analytic = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules="analytic_position"), env, 2)
+    fine = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules="analytic_position",
+                                            finetune_fraction=0.3, original_frames=10), env, 2)
+    corrections = [stage.network for stage in fine.stored]
+    assert [stage.filename for stage in fine.stored] == ["leg_type1_output.unnmod", "leg_type2_output.unnmod"]
+    assert [net.prior_kind for net in corrections] == ["dls_position"] * 2
+    assert {id(p) for p in fine.trainable} == {id(p) for net in corrections for p in net.parameters()}
+    assert fine.train_frames == 2 * 2  # 0.3 of 10 frames, in whole batches of 2
+    td = env.reset()
+    expected = analytic.actor(td.clone())
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        got = fine.actor(td.clone())
+    for limb in env.limbs:
+        torch.testing.assert_close(got[limb.name, keys.ACTION], PRIOR_SHRINK * expected[limb.name, keys.ACTION])
+    folder = tmp_path / "modules"
+    for stage in fine.stored:
+        with torch.no_grad():
+            stage.network.mlp[-1].bias.add_(0.1)  # a correction that is not zero, as after training
+        save_module(folder / stage.filename, stage.network, stage.contract, owner_kind=stage.owner_kind)
+    reloaded = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules=str(folder)), env, 2)
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        trained = fine.actor(td.clone())
+    again = reloaded.actor(td.clone())
+    for limb in env.limbs:
+        torch.testing.assert_close(again[limb.name, keys.ACTION], trained[limb.name, keys.ACTION])
+        assert not torch.allclose(trained[limb.name, keys.ACTION], got[limb.name, keys.ACTION])
     env.close()
 
 

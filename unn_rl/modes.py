@@ -39,9 +39,9 @@ from unn_rl import keys
 from unn_rl.config import check_field
 from unn_rl.contract import StageContract
 from unn_rl.envs.unn_env import UNNEnv
-from unn_rl.modules.analytic_output import POSTURE_GAIN, make_analytic_output_module
+from unn_rl.modules.analytic_output import make_analytic_output_module, position_only_module
 from unn_rl.modules.networks import PRIORS, GaussianMLP, build_network
-from unn_rl.modules.output_module import output_contract
+from unn_rl.modules.output_module import make_output_correction, output_contract
 from unn_rl.modules.task_module import command_space_of, make_task_network, observes_turn, task_contract
 from unn_rl.modules.transparent import make_transparent_task_module
 from unn_rl.modules.vanilla import make_vanilla_network, vanilla_in_keys
@@ -54,7 +54,8 @@ from unn_rl.unrealised import make_unrealised_penalty
 # analytic_position: DLS on the effector's position alone, its orientation free (round feet), a
 # redundant limb's spare joints pulled towards the task's posture for the limb.
 OUTPUT_SOURCES = ("pretrained", "analytic", "analytic_position")
-ANALYTIC_SOURCES = ("analytic", "analytic_position")
+# The prior of the learned correction that fine-tunes each analytic source (a transfer's finetune_fraction).
+ANALYTIC_PRIORS = {"analytic": "dls", "analytic_position": "dls_position"}
 
 
 @dataclasses.dataclass
@@ -229,7 +230,8 @@ class UNNTransferMode:
         task_module: the stored task module.
         output_modules: where the new robot's modules come from (see :class:`UNNMode`).
         finetune_fraction: fine-tune the robot modules for this fraction of ``original_frames``
-            (0: zero-shot only).
+            (0: zero-shot only). An analytic module is fine-tuned through a learned correction of
+            it that starts at zero (a ``"dls"`` or ``"dls_position"`` prior), stored after.
         original_frames: the original run's training budget.
     """
 
@@ -243,8 +245,6 @@ class UNNTransferMode:
         _check_file(self.task_module, "task_module")
         _check_source(self.output_modules)
         _check_fraction(self.finetune_fraction, self.original_frames)
-        check_field(self.finetune_fraction == 0 or self.output_modules not in ANALYTIC_SOURCES, "finetune_fraction",
-                    "the analytic output module has nothing to fine-tune; use pretrained modules or fraction 0")
 
 
 @dataclasses.dataclass
@@ -355,17 +355,21 @@ def vanilla_contract(env: UNNEnv) -> StageContract:
     )
 
 
-def _output_network(env: UNNEnv, limb, source: str):
-    """A limb's output module from ``source``: a stored network, the analytic module or the HCL identity."""
+def _output_network(env: UNNEnv, limb, source: str, fine_tuned: bool = False):
+    """A limb's output module from ``source``: a stored network, the analytic module or the HCL identity.
+
+    With ``fine_tuned``, an analytic source gives a learned correction of it instead, starting at zero.
+    """
     if limb.is_virtual or limb.is_base:
         return None  # make_limb_modules gives the HCL identity, or a base's analytic module
     robot = limb.robot.config
+    if source in ANALYTIC_PRIORS and fine_tuned:
+        return make_output_correction(limb.nq, limb.nv, limb.action_dim, ANALYTIC_PRIORS[source])
     if source == "analytic":
         return make_analytic_output_module(limb.chain, robot, limb.name)
     if source == "analytic_position":
-        posture = env.task.posture(limb.name)
-        return make_analytic_output_module(limb.chain, robot, limb.name, angular_weight=0.0, posture=posture,
-                                           posture_gain=0.0 if posture is None else POSTURE_GAIN)
+        return make_analytic_output_module(limb.chain, robot, limb.name,
+                                           module=position_only_module(limb.chain, robot, env.task.posture(limb.name)))
     folder = PRETRAINED_DIR if source == "pretrained" else source
     path = os.path.join(folder, f"{robot.name}_output.unnmod")
     if not os.path.isfile(path):
@@ -436,7 +440,8 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
             raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
-        limbs = [make_limb_modules(limb, _output_network(env, limb, source)) for limb in env.limbs]
+        limbs = [make_limb_modules(limb, _output_network(env, limb, source), posture=env.task.posture(limb.name))
+                 for limb in env.limbs]
         task = task_network if task_network is not None else _initial_task_network(mode, env)
         transforms = []
         if mode.tracking_weight > 0:
@@ -459,8 +464,9 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
             raise ValueError(f"mode.task_module {mode.task_module!r} commands 6-D twists, and output_modules "
                              f"'analytic_position' leaves each effector's turn free; use mode.output_modules=analytic "
                              f"or pretrained, or a task module trained with mode.command_space=linear")
-        limbs = [make_limb_modules(limb, _output_network(env, limb, mode.output_modules)) for limb in env.limbs]
         trained = keys.OUTPUT_STAGE if mode.finetune_fraction > 0 else None
+        limbs = [make_limb_modules(limb, _output_network(env, limb, mode.output_modules, fine_tuned=bool(trained)),
+                                   posture=env.task.posture(limb.name)) for limb in env.limbs]
         if trained and any(limb.is_virtual for limb in env.limbs):
             raise ValueError("the HCL virtual robot's identity modules have nothing to fine-tune; use fraction 0")
         actor = make_unn_pipeline(limbs, task, trained=trained, keep_intermediate=keep_intermediate)

@@ -56,7 +56,7 @@ def ppo_keys(stage: str) -> tuple[NestedKey, NestedKey]:
 
 
 def make_limb_modules(
-    limb: Limb, output: GaussianMLP | TensorDictModule | None = None, prior: str | None = None
+    limb: Limb, output: GaussianMLP | TensorDictModule | None = None, prior: str | None = None, posture=None
 ) -> LimbModules:
     """A limb's robot modules.
 
@@ -66,6 +66,7 @@ def make_limb_modules(
             virtual robot, the analytic module for a mobile base).
         prior: the fresh network's analytic prior (None or ``"dls"``); a given network's prior, if
             it has one, is attached from this limb's chain either way.
+        posture: the task's posture for this limb, which a ``"dls_position"`` prior pulls towards.
     """
     if output is None and limb.is_virtual:
         output = make_identity_output_module(limb.name)
@@ -76,7 +77,7 @@ def make_limb_modules(
     elif output is None:
         output = make_output_network(limb.nq, limb.nv, limb.action_dim, prior=prior)
     if isinstance(output, GaussianMLP):
-        attach_output_prior(output, limb.chain, limb.robot.config)
+        attach_output_prior(output, limb.chain, limb.robot.config, posture)
     return LimbModules(limb=limb.name, input=make_input_module(limb.name, limb.chain), output=output)
 
 

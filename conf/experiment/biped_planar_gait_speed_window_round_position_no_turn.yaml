@@ -13,4 +13,4 @@ hydra:
     dir: multirun/biped_planar_gait_speed_window_round_position_no_turn
   sweeper:
     params:
-      +row: biped_position_no_turn/unn_original,biped_position/unn_l12_0
+      +row: biped_position_no_turn/unn_original,biped_position/unn_l12_0,biped_position/unn_l12_30
