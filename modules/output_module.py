@@ -9,6 +9,8 @@ squares) is in :mod:`unn_rl.modules.analytic_output`.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import torch
 from tensordict.nn import TensorDictModule
 
@@ -65,7 +67,7 @@ def make_output_correction(nq: int, nv: int, action_dim: int, prior: str) -> Gau
     return network
 
 
-def attach_output_prior(network: GaussianMLP, chain, config, posture=None) -> GaussianMLP:
+def attach_output_prior(network: GaussianMLP, chain, config, posture: Sequence[float] | None = None) -> GaussianMLP:
     """Attaches the analytic prior a network was built for, from the limb's chain in this arena.
 
     Args:

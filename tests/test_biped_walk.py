@@ -17,7 +17,7 @@ from unn_rl.envs.robot_config import available_robots, load_robot_config
 from unn_rl.envs.tasks.base import TaskInterfaceError
 from unn_rl.envs.tasks.biped_walk import ORIENTATION_HOMES, PELVIS, BipedWalk
 from unn_rl.envs.unn_env import INFO, UNNEnv
-from unn_rl.modes import UNNMode, UNNTransferMode, make_mode_policy, task_module_contract
+from unn_rl.modes import PrimitiveMode, UNNMode, UNNTransferMode, make_mode_policy, task_module_contract
 from unn_rl.modules.analytic_output import POSTURE_GAIN, AnalyticOutputModule
 from unn_rl.modules.networks import PRIOR_SHRINK
 from unn_rl.modules.task_module import make_task_network
@@ -409,20 +409,22 @@ def test_position_only_modules_lean_towards_the_task_posture_and_need_linear_com
     env.close()
 
 
-def test_position_only_modules_fine_tune_through_a_correction_that_starts_at_zero(tmp_path):
-    """A transfer fine-tuning analytic_position trains a learned correction of each leg's
-    position-only module: it starts as that module (times PRIOR_SHRINK), only its parameters
-    train, and stored, it loads back from a folder with the same prior and the same actions."""
+@pytest.mark.parametrize("source, command_space, prior", [("analytic_position", "linear", "dls_position"),
+                                                          ("analytic", "twist", "dls")])
+def test_analytic_modules_fine_tune_through_a_correction_that_starts_at_zero(tmp_path, source, command_space, prior):
+    """A transfer fine-tuning an analytic source trains a learned correction of each leg's
+    analytic module: it starts as that module (times PRIOR_SHRINK), only its parameters train,
+    and stored, it loads back from a folder with the same prior and the same actions."""
     env = _env("leg_type1", "leg_type2", batch_size=3, posture=_shipped_postures(), sole_size=None, stance_split=0.2)
-    task_file = tmp_path / "linear_task.unnmod"
-    save_module(task_file, make_task_network(2, env.task.task_obs_dim, command_space="linear"),
+    task_file = tmp_path / "task.unnmod"
+    save_module(task_file, make_task_network(2, env.task.task_obs_dim, command_space=command_space),
                 task_module_contract(env), owner_kind="task")
-    analytic = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules="analytic_position"), env, 2)
-    fine = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules="analytic_position",
+    analytic = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules=source), env, 2)
+    fine = make_mode_policy(UNNTransferMode(task_module=str(task_file), output_modules=source,
                                             finetune_fraction=0.3, original_frames=10), env, 2)
     corrections = [stage.network for stage in fine.stored]
     assert [stage.filename for stage in fine.stored] == ["leg_type1_output.unnmod", "leg_type2_output.unnmod"]
-    assert [net.prior_kind for net in corrections] == ["dls_position"] * 2
+    assert [net.prior_kind for net in corrections] == [prior] * 2
     assert {id(p) for p in fine.trainable} == {id(p) for net in corrections for p in net.parameters()}
     assert fine.train_frames == 2 * 2  # 0.3 of 10 frames, in whole batches of 2
     td = env.reset()
@@ -444,6 +446,12 @@ def test_position_only_modules_fine_tune_through_a_correction_that_starts_at_zer
         torch.testing.assert_close(again[limb.name, keys.ACTION], trained[limb.name, keys.ACTION])
         assert not torch.allclose(trained[limb.name, keys.ACTION], got[limb.name, keys.ACTION])
     env.close()
+
+
+def test_a_fresh_output_module_takes_no_position_only_prior():
+    """dls_position needs a task's posture: only a transfer's correction of analytic_position has it."""
+    with pytest.raises(ValueError, match=r"output_prior: must be one of \[None, 'dls'\], got 'dls_position'"):
+        PrimitiveMode(output_prior="dls_position")
 
 
 def test_init_log_std_out_of_the_networks_range_is_refused():

@@ -40,7 +40,7 @@ from unn_rl.config import check_field
 from unn_rl.contract import StageContract
 from unn_rl.envs.unn_env import UNNEnv
 from unn_rl.modules.analytic_output import make_analytic_output_module, position_only_module
-from unn_rl.modules.networks import PRIORS, GaussianMLP, build_network
+from unn_rl.modules.networks import GaussianMLP, build_network
 from unn_rl.modules.output_module import make_output_correction, output_contract
 from unn_rl.modules.task_module import command_space_of, make_task_network, observes_turn, task_contract
 from unn_rl.modules.transparent import make_transparent_task_module
@@ -56,6 +56,9 @@ from unn_rl.unrealised import make_unrealised_penalty
 OUTPUT_SOURCES = ("pretrained", "analytic", "analytic_position")
 # The prior of the learned correction that fine-tunes each analytic source (a transfer's finetune_fraction).
 ANALYTIC_PRIORS = {"analytic": "dls", "analytic_position": "dls_position"}
+# The priors of a fresh output module (primitive, recovery); dls_position needs a task's posture,
+# so it only corrects an analytic_position module in a transfer.
+FRESH_PRIORS = (None, "dls")
 
 
 @dataclasses.dataclass
@@ -97,7 +100,7 @@ class VanillaMode:
 
 
 def _check_prior(prior: str | None) -> None:
-    check_field(prior in PRIORS, "output_prior", f"must be one of {list(PRIORS)}, got {prior!r}")
+    check_field(prior in FRESH_PRIORS, "output_prior", f"must be one of {list(FRESH_PRIORS)}, got {prior!r}")
 
 
 def _check_source(source: str) -> None:

@@ -56,7 +56,10 @@ def ppo_keys(stage: str) -> tuple[NestedKey, NestedKey]:
 
 
 def make_limb_modules(
-    limb: Limb, output: GaussianMLP | TensorDictModule | None = None, prior: str | None = None, posture=None
+    limb: Limb,
+    output: GaussianMLP | TensorDictModule | None = None,
+    prior: str | None = None,
+    posture: Sequence[float] | None = None,
 ) -> LimbModules:
     """A limb's robot modules.
 
