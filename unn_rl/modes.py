@@ -382,6 +382,13 @@ def _output_network(env: UNNEnv, limb, source: str, fine_tuned: bool = False):
     return load_module(path, robot_output_contract(limb, robot.name, env.control_rate))
 
 
+def _robot_modules(env: UNNEnv, source: str, fine_tuned: bool = False) -> list:
+    """Every limb's robot modules, the output module from ``source`` (see :func:`_output_network`),
+    a learned one's prior attached with the task's posture for the limb."""
+    return [make_limb_modules(limb, _output_network(env, limb, source, fine_tuned), posture=env.task.posture(limb.name))
+            for limb in env.limbs]
+
+
 def _stored_outputs(env: UNNEnv, limbs) -> list[StoredStage]:
     learned = [(limb, module) for limb, module in zip(env.limbs, limbs) if isinstance(module.output, GaussianMLP)]
     robots = [limb.robot.config.name for limb, _ in learned]
@@ -443,8 +450,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
             raise ValueError(f"mode {mode.name!r} needs {'only' if isinstance(mode, HCLMode) else 'no'} HCL virtual "
                              f"robots (robot=hcl); got {[limb.robot.config.name for limb in env.limbs]}")
         source = getattr(mode, "output_modules", "pretrained")
-        limbs = [make_limb_modules(limb, _output_network(env, limb, source), posture=env.task.posture(limb.name))
-                 for limb in env.limbs]
+        limbs = _robot_modules(env, source)
         task = task_network if task_network is not None else _initial_task_network(mode, env)
         transforms = []
         if mode.tracking_weight > 0:
@@ -468,8 +474,7 @@ def make_mode_policy(mode, env: UNNEnv, frames_per_batch: int, keep_intermediate
                              f"'analytic_position' leaves each effector's turn free; use mode.output_modules=analytic "
                              f"or pretrained, or a task module trained with mode.command_space=linear")
         trained = keys.OUTPUT_STAGE if mode.finetune_fraction > 0 else None
-        limbs = [make_limb_modules(limb, _output_network(env, limb, mode.output_modules, fine_tuned=bool(trained)),
-                                   posture=env.task.posture(limb.name)) for limb in env.limbs]
+        limbs = _robot_modules(env, mode.output_modules, fine_tuned=bool(trained))
         if trained and any(limb.is_virtual for limb in env.limbs):
             raise ValueError("the HCL virtual robot's identity modules have nothing to fine-tune; use fraction 0")
         actor = make_unn_pipeline(limbs, task, trained=trained, keep_intermediate=keep_intermediate)
