@@ -5,8 +5,8 @@
 # spare, Leg Type 2 (4 DoF) one, pulled towards its knee-back task.posture rather than left to
 # drift to the end of its knee's range as it did under Leg Type 1's commands (results/biped/README.md,
 # "Round feet and position-only leg modules"). The 30% row (row biped_position/unn_l12_30, a learned
-# correction of each analytic module) is run in biped_planar_gait_speed_window_round_position_no_turn;
-# the PPO rows are the round-feet experiment's (same env). Not in the paper.
+# correction of each analytic module) and the PPO rows are run in
+# biped_planar_gait_speed_window_round_position_no_turn. Not in the paper.
 # One process per seed:
 #   python train.py -m experiment=biped_planar_gait_speed_window_round_position env.nthread=1 env.seed=<seed>
 defaults:
