@@ -57,8 +57,10 @@ def test_the_gait_experiment_is_the_command_line_its_results_ran_with(row):
         assert shipped.limbs.right.name == "leg_type2" and shipped.limbs.right.actuation.type == "intvelocity"
 
 
+@pytest.mark.parametrize("experiment", ["biped_planar_gait_speed_window_round_no_turn",
+                                        "biped_planar_gait_speed_window_round_position_no_turn"])
 @pytest.mark.parametrize("row", ["biped/ppo_original", "biped_servo/ppo_l12_0", "biped_servo/ppo_l12_100"])
-def test_the_turn_blind_experiment_runs_the_round_feet_experiments_ppo_rows(row):
-    turn_blind = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn", f"+row={row}"])
+def test_the_turn_blind_experiments_run_the_round_feet_experiments_ppo_rows(experiment, row):
+    turn_blind = _compose([f"experiment={experiment}", f"+row={row}"])
     round_feet = _compose(["experiment=biped_planar_gait_speed_window_round", f"+row={row}"])
     assert OmegaConf.to_container(turn_blind) == OmegaConf.to_container(round_feet)
