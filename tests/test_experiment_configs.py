@@ -64,3 +64,13 @@ def test_the_turn_blind_experiments_run_the_round_feet_experiments_ppo_rows(expe
     turn_blind = _compose([f"experiment={experiment}", f"+row={row}"])
     round_feet = _compose(["experiment=biped_planar_gait_speed_window_round", f"+row={row}"])
     assert OmegaConf.to_container(turn_blind) == OmegaConf.to_container(round_feet)
+
+
+@pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped/ppo_original"])
+def test_the_0p15_experiment_asks_for_0p15_metres_a_second_and_changes_nothing_else(row):
+    meant = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}"])
+    assert meant.task.target_speed * meant.task.length_unit == pytest.approx(0.15)  # m/s
+    assert meant.task.speed_std * meant.task.length_unit == pytest.approx(0.1)
+    before = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn", f"+row={row}",
+                       f"task.target_speed={meant.task.target_speed}", f"task.speed_std={meant.task.speed_std}"])
+    assert OmegaConf.to_container(meant) == OmegaConf.to_container(before)
