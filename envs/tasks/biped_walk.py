@@ -147,7 +147,8 @@ class BipedWalk(Task):
         gait_period: seconds per turn of the gait clock, observed (2 values) and followed by the
             ``gait`` term; None: no clock.
         gait_swing_fraction: the share of each period a foot should be in the air.
-        target_speed: the forward speed (length units a second) the ``speed`` term pays most for.
+        target_speed: the forward speed (length units a second, so 1.5 is 0.15 m/s at a
+            ``length_unit`` of 0.1) the ``speed`` term pays most for.
         speed_std: the speed error (length units a second) at which ``speed`` falls to exp(-1).
         speed_window: policy steps over which ``speed`` measures the forward speed, as the
             pelvis's displacement over them (over the steps so far early in an episode), so that
