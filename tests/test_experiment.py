@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -58,6 +59,20 @@ def test_report_of_another_metric_leaves_the_paper_out(multirun, tmp_path):
     assert report_main([str(sweep), "--out", str(tmp_path), "--metric", "sum/nothing"]) == 2
 
 
+def test_a_report_of_a_running_multirun_leaves_out_only_the_unfinished_jobs(multirun, tmp_path):
+    sweep, _ = multirun
+    running = tmp_path / "running"
+    shutil.copytree(sweep, running)
+    (running / "unn_bb_0_seed1" / "eval.json").unlink()
+    with pytest.raises(ReportError, match="unn_bb_0_seed1: no eval.json.*--finished-only"):
+        load_rows(str(running))
+    assert report_main([str(running), "--out", str(tmp_path / "out"), "--finished-only"]) == 0
+    provenance = json.loads((tmp_path / "out" / "provenance.json").read_text())
+    assert provenance["jobs"] == 21 and provenance["unfinished_jobs_left_out"] == ["unn_bb_0_seed1"]
+    rows = {r["row"]["name"]: len(r["jobs"]) for r in load_rows(str(running), unfinished=[])}
+    assert rows["unn_bb_0"] == 1 and rows["unn_original"] == 2
+
+
 def test_relaunch_skips_finished_jobs(multirun):
     sweep, command = multirun
     before = {p: os.path.getmtime(os.path.join(sweep, p, "eval.json")) for p in os.listdir(sweep)
@@ -86,7 +101,7 @@ def test_reevaluate_evaluates_finished_jobs_again_and_trains_nothing(multirun):
 
 
 def test_report_refuses_a_folder_without_jobs(tmp_path):
-    with pytest.raises(ReportError, match="no job folders"):
+    with pytest.raises(ReportError, match="no finished job folders"):
         load_rows(str(tmp_path))
     assert report_main([str(tmp_path / "missing")]) == 2
 

@@ -44,6 +44,10 @@ class ReportError(ValueError):
     """A multirun folder the report cannot read; the message names the folder or file."""
 
 
+class UnfinishedJobError(ReportError):
+    """A job folder without ``eval.json``: its run has not finished."""
+
+
 def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
     config_path = os.path.join(folder, ".hydra", "config.yaml")
     if not os.path.isfile(config_path):
@@ -59,7 +63,8 @@ def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
         row = {**row, "metric": metric, "paper": None}
     eval_path = os.path.join(folder, "eval.json")
     if not os.path.isfile(eval_path):
-        raise ReportError(f"{folder}: no eval.json; the job did not finish (re-launch the multirun to resume it)")
+        raise UnfinishedJobError(f"{folder}: no eval.json; the job did not finish (re-launch the multirun to "
+                                 f"resume it, or report the finished jobs alone with --finished-only)")
     with open(eval_path) as f:
         evaluation = json.load(f)
     kind, _, name = row["metric"].partition("/")
@@ -96,23 +101,36 @@ def _read_curve(path: str) -> tuple[np.ndarray, np.ndarray] | None:
     return np.asarray(frames), np.asarray(returns)
 
 
-def load_rows(multirun_dir: str, metric: str | None = None) -> list[dict[str, Any]]:
+def load_rows(multirun_dir: str, metric: str | None = None, unfinished: list[str] | None = None
+              ) -> list[dict[str, Any]]:
     """Every row of a multirun, its jobs gathered, in the experiment's order.
 
     Args:
         multirun_dir: the multirun folder.
         metric: an evaluation figure (``sum/<name>`` or ``final/<name>``) to report instead of
             each row's own (its ``row.metric``); the paper's figures are then left out.
+        unfinished: None: a job that has not finished is an error; a list: such jobs are left
+            out and their folders appended to it (a report of a multirun still running).
 
     Raises:
-        ReportError: the folder has no job, or a job is incomplete or malformed.
+        ReportError: the folder has no finished job, or a job is incomplete or malformed.
     """
     if not os.path.isdir(multirun_dir):
         raise ReportError(f"{multirun_dir}: no such folder")
-    jobs = [job for entry in sorted(os.listdir(multirun_dir))
-            if (job := _load_job(os.path.join(multirun_dir, entry), metric)) is not None]
+    jobs = []
+    for entry in sorted(os.listdir(multirun_dir)):
+        try:
+            job = _load_job(os.path.join(multirun_dir, entry), metric)
+        except UnfinishedJobError:
+            if unfinished is None:
+                raise
+            unfinished.append(entry)
+            continue
+        if job is not None:
+            jobs.append(job)
     if not jobs:
-        raise ReportError(f"{multirun_dir}: no job folders (with .hydra/config.yaml) in it")
+        left_out = f"; {len(unfinished)} unfinished left out" if unfinished else ""
+        raise ReportError(f"{multirun_dir}: no finished job folders (with .hydra/config.yaml) in it{left_out}")
     rows = collections.OrderedDict()
     for job in sorted(jobs, key=lambda j: (j["row"]["order"], str(j["seed"]))):
         rows.setdefault(job["row"]["name"], {"row": job["row"], "jobs": []})["jobs"].append(job)
@@ -191,12 +209,15 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
     return path
 
 
-def write_report(multirun_dir: str, out: str, title: str, metric: str | None = None) -> dict[str, str]:
+def write_report(multirun_dir: str, out: str, title: str, metric: str | None = None,
+                 finished_only: bool = False) -> dict[str, str]:
     """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, package versions, wall time) to ``out``.
 
-    ``metric`` replaces every row's metric (see :func:`load_rows`).
+    ``metric`` replaces every row's metric (see :func:`load_rows`). With ``finished_only`` the
+    jobs that have not finished are left out, and ``provenance.json`` names them.
     """
-    rows = load_rows(multirun_dir, metric)
+    unfinished = [] if finished_only else None
+    rows = load_rows(multirun_dir, metric, unfinished)
     os.makedirs(out, exist_ok=True)
     table_path = os.path.join(out, "table.md")
     with open(table_path, "w") as f:
@@ -212,6 +233,7 @@ def write_report(multirun_dir: str, out: str, title: str, metric: str | None = N
         "commits": sorted({i.get("commit", "unknown") for i in infos}),
         "versions": {package: sorted(found) for package, found in sorted(versions.items())},
         "jobs": len(infos),
+        "unfinished_jobs_left_out": unfinished or [],
         "job_wall_s_sum": round(sum(i.get("wall_s", 0.0) for i in infos), 1),
         "first_start": min((i["started"] for i in infos if "started" in i), default=None),
         "last_end": max((i["finished"] for i in infos if "finished" in i), default=None),
@@ -230,9 +252,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--title", default="learning curves", help="the figure's title")
     parser.add_argument("--metric", default=None,
                         help="report this evaluation figure (e.g. sum/carry) instead of each row's; no paper column")
+    parser.add_argument("--finished-only", action="store_true",
+                        help="leave out the jobs that have not finished (a multirun still running)")
     args = parser.parse_args(argv)
     try:
-        paths = write_report(args.multirun_dir, args.out or args.multirun_dir, args.title, args.metric)
+        paths = write_report(args.multirun_dir, args.out or args.multirun_dir, args.title, args.metric,
+                             args.finished_only)
     except ReportError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
