@@ -71,6 +71,10 @@ def test_a_report_of_a_running_multirun_leaves_out_only_the_unfinished_jobs(mult
     assert provenance["jobs"] == 21 and provenance["unfinished_jobs_left_out"] == ["unn_bb_0_seed1"]
     rows = {r["row"]["name"]: len(r["jobs"]) for r in load_rows(str(running), unfinished=[])}
     assert rows["unn_bb_0"] == 1 and rows["unn_original"] == 2
+    for evaluation in running.glob("*/eval.json"):
+        evaluation.unlink()
+    with pytest.raises(ReportError, match="no finished job folders in it \\(22 unfinished left out\\)"):
+        load_rows(str(running), unfinished=[])
 
 
 def test_relaunch_skips_finished_jobs(multirun):
@@ -101,7 +105,7 @@ def test_reevaluate_evaluates_finished_jobs_again_and_trains_nothing(multirun):
 
 
 def test_report_refuses_a_folder_without_jobs(tmp_path):
-    with pytest.raises(ReportError, match="no finished job folders"):
+    with pytest.raises(ReportError, match="no job folders"):
         load_rows(str(tmp_path))
     assert report_main([str(tmp_path / "missing")]) == 2
 

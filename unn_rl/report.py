@@ -128,9 +128,10 @@ def load_rows(multirun_dir: str, metric: str | None = None, unfinished: list[str
             continue
         if job is not None:
             jobs.append(job)
+    if not jobs and unfinished:
+        raise ReportError(f"{multirun_dir}: no finished job folders in it ({len(unfinished)} unfinished left out)")
     if not jobs:
-        left_out = f"; {len(unfinished)} unfinished left out" if unfinished else ""
-        raise ReportError(f"{multirun_dir}: no finished job folders (with .hydra/config.yaml) in it{left_out}")
+        raise ReportError(f"{multirun_dir}: no job folders (with .hydra/config.yaml) in it")
     rows = collections.OrderedDict()
     for job in sorted(jobs, key=lambda j: (j["row"]["order"], str(j["seed"]))):
         rows.setdefault(job["row"]["name"], {"row": job["row"], "jobs": []})["jobs"].append(job)
