@@ -39,6 +39,7 @@ env:                          # unn_rl.envs.unn_env.UNNEnv
   stagger_episodes: true      # training's first episodes end at random steps, so no batch holds one episode phase only
   actuator_gains: [1.0, 1.0]  # training: each episode scales each actuator's control by a gain drawn from [low, high]
   actuator_lock_probability: 0.0  # training: chance an actuator's control is zero (its joint held) for an episode
+  body_mass_scales: [1.0, 1.0]  # training: each episode scales each robot body's mass and inertia by a factor drawn from [low, high]
 
 eval:                         # after training
   episodes: 100

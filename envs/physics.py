@@ -10,7 +10,8 @@ Equality constraints (the welds that grasp objects, :mod:`unn_rl.envs.grasp`) ar
 simulation: which are active is passed to ``mujoco.rollout`` with the controls (MuJoCo's
 ``mjSTATE_EQ_ACTIVE`` is not part of the physics state, so a thread's MjData would otherwise carry
 one simulation's switches into the next), and a simulation whose equality data is changed (a
-weld's relative pose, set when it switches on) gets its own copy of the model.
+weld's relative pose, set when it switches on) gets its own copy of the model, as does one whose
+bodies' masses are changed (mass randomisation).
 """
 from __future__ import annotations
 
@@ -184,10 +185,26 @@ class BatchedPhysics:
             data: its new ``eq_data`` row (e.g. a weld's anchor and relative pose); kept when None.
         """
         if data is not None:
-            if self._models[index] is self.model:
-                self._models[index] = copy.copy(self.model)  # MjModel's copy is a deep one
-            self._models[index].eq_data[equality] = data
+            self._own_model(index).eq_data[equality] = data
         self.eq_active[index, equality] = float(active)
+
+    def scale_body_masses(self, index: int, bodies: np.ndarray, scale: np.ndarray) -> None:
+        """Sets some bodies' masses and rotational inertias in one simulation to the model's times a factor.
+
+        Args:
+            index: the simulation.
+            bodies: body ids.
+            scale: each body's factor, (len(bodies),).
+        """
+        model = self._own_model(index)
+        model.body_mass[bodies] = self.model.body_mass[bodies] * scale
+        model.body_inertia[bodies] = self.model.body_inertia[bodies] * scale[:, None]
+
+    def _own_model(self, index: int) -> mujoco.MjModel:
+        """Simulation ``index``'s own copy of the model, made on first use, for per-simulation parameters."""
+        if self._models[index] is self.model:
+            self._models[index] = copy.copy(self.model)  # MjModel's copy is a deep one
+        return self._models[index]
 
     def diverged(self) -> np.ndarray:
         """Boolean mask of simulations whose state holds NaN or infinite values."""

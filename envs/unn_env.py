@@ -17,8 +17,12 @@ Actuator randomisation (training): each episode, every actuator's control is mul
 drawn uniformly from ``actuator_gains``, or is zero with probability ``actuator_lock_probability``
 (every robot here is velocity-servoed, so a zero control holds the joint). A task module trained so
 meets a robot that carries out its commands faster, slower or with fewer joints in every batch, and
-cannot rely on one robot's exact response to them. The draws come after the task's from the same
-per-simulation generator, so they do not depend on the batch either.
+cannot rely on one robot's exact response to them. Mass randomisation (training): each episode,
+every robot body's mass and rotational inertia is the built robot's times a factor drawn uniformly
+from ``body_mass_scales``, so that the same commands move the rest of the system otherwise; a
+task's own model-based observations (the biped's centre of mass) keep the built masses, as an
+estimator on a real robot would. The draws come after the task's (gains, then masses) from the
+same per-simulation generator, so they do not depend on the batch either.
 
 Actions are checked before they reach MuJoCo: a missing key, a wrong shape, a non-floating dtype,
 another device or a NaN / infinite value raises :class:`ActionError` naming the key and the
@@ -62,16 +66,20 @@ class UNNEnv(EnvBase):
         actuator_gains: (low, high): each episode's gain on each actuator's control is drawn
             uniformly from it; (1, 1) leaves the controls as the modules set them.
         actuator_lock_probability: the chance that an actuator's control is zero for an episode.
+        body_mass_scales: (low, high): each episode's factor on each robot body's mass and inertia
+            is drawn uniformly from it; (1, 1) leaves the robots as built.
     """
 
     def __init__(self, task: Task, batch_size: int = 16, substeps: int = 4, nthread: int = 2, seed: int = 0,
                  stagger: bool = False, actuator_gains: tuple[float, float] = (1.0, 1.0),
-                 actuator_lock_probability: float = 0.0):
+                 actuator_lock_probability: float = 0.0, body_mass_scales: tuple[float, float] = (1.0, 1.0)):
         low, high = actuator_gains
         if not 0 <= low <= high:
             raise ValueError(f"actuator_gains must be (low, high) with 0 <= low <= high, got {tuple(actuator_gains)}")
         if not 0 <= actuator_lock_probability <= 1:
             raise ValueError(f"actuator_lock_probability must be in [0, 1], got {actuator_lock_probability}")
+        if not 0 < body_mass_scales[0] <= body_mass_scales[1]:
+            raise ValueError(f"body_mass_scales must be (low, high) with 0 < low <= high, got {tuple(body_mass_scales)}")
         super().__init__(batch_size=torch.Size([batch_size]), device="cpu")
         self.task = task
         arena, robots = task.build_arena()
@@ -86,6 +94,9 @@ class UNNEnv(EnvBase):
         self._ctrl = np.zeros((batch_size, self.model.nu))
         self.actuator_gains, self.actuator_lock_probability = (float(low), float(high)), float(actuator_lock_probability)
         self.actuator_gain = np.ones((batch_size, self.model.nu))  # this episode's gain of each simulation's actuators
+        self.body_mass_scales = tuple(float(v) for v in body_mass_scales)
+        self.robot_bodies = np.array([b for b in range(self.model.nbody) if self.model.body_mass[b] > 0 and any(
+            self.model.body(b).name.startswith(limb.robot.prefix) for limb in self.limbs)], dtype=np.int64)
         self._make_specs()
         self._set_seed(seed)
 
@@ -164,11 +175,20 @@ class UNNEnv(EnvBase):
             self._step_count[ids] = 0
             if self.randomizes_actuators:
                 self._draw_actuator_gains(ids)
+            if self.randomizes_masses:
+                for i in ids:
+                    scale = self._rngs[i].uniform(*self.body_mass_scales, len(self.robot_bodies))
+                    self.physics.scale_body_masses(i, self.robot_bodies, scale)
 
     @property
     def randomizes_actuators(self) -> bool:
         """Whether episodes draw actuator gains (see the module docstring)."""
         return self.actuator_gains != (1.0, 1.0) or self.actuator_lock_probability > 0
+
+    @property
+    def randomizes_masses(self) -> bool:
+        """Whether episodes draw the robots' body masses (see the module docstring)."""
+        return self.body_mass_scales != (1.0, 1.0)
 
     def _draw_actuator_gains(self, ids: np.ndarray) -> None:
         nu = self.model.nu

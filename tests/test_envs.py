@@ -34,7 +34,7 @@ def test_wrong_robot_for_task_is_refused():
         Tennis({"left": load_robot_config("kuka")})
 
 
-RANDOMISED = dict(actuator_gains=(0.5, 1.5), actuator_lock_probability=0.2)
+RANDOMISED = dict(actuator_gains=(0.5, 1.5), actuator_lock_probability=0.2, body_mass_scales=(0.6, 1.4))
 
 
 @pytest.mark.parametrize("task, options", [(Reacher, {}), (Tennis, {}), (Reacher, dict(stagger=True)),
@@ -196,11 +196,14 @@ def test_only_training_envs_are_staggered(override, staggered):
     training.close(), test.close()
 
 
-def test_only_training_envs_randomise_their_actuators():
-    settings = _settings("env.actuator_gains=[0.5,1.5]", "env.actuator_lock_probability=0.1")
+def test_only_training_envs_randomise_their_actuators_and_masses():
+    settings = _settings("env.actuator_gains=[0.5,1.5]", "env.actuator_lock_probability=0.1",
+                         "env.body_mass_scales=[0.6,1.4]")
     training, test = make_env(settings, 2, 0, training=True), make_env(settings, 2, 0)
     assert (training.actuator_gains, training.actuator_lock_probability) == ((0.5, 1.5), 0.1)
+    assert training.body_mass_scales == (0.6, 1.4)
     assert training.randomizes_actuators and not test.randomizes_actuators
+    assert training.randomizes_masses and not test.randomizes_masses
     training.close(), test.close()
 
 
@@ -208,6 +211,8 @@ def test_only_training_envs_randomise_their_actuators():
     ("env.actuator_gains=[1.5,0.5]", "env.actuator_gains: must be \\[low, high\\]"),
     ("env.actuator_gains=[1.0]", "env.actuator_gains: must be \\[low, high\\]"),
     ("env.actuator_lock_probability=1.5", "env.actuator_lock_probability: must be in \\[0, 1\\]"),
+    ("env.body_mass_scales=[0.0,1.0]", "env.body_mass_scales: must be \\[low, high\\] with 0 < low"),
+    ("env.body_mass_scales=[1.2,0.8]", "env.body_mass_scales: must be \\[low, high\\] with 0 < low"),
 ])
 def test_bad_actuator_randomisation_config_is_named(override, message):
     with pytest.raises(ValueError, match=message):
@@ -254,9 +259,58 @@ def test_locked_actuators_get_no_control():
     env.close()
 
 
+def _episode_masses(env, steps):
+    """Steps ``env`` under zero actions: every simulation's robot body masses at each step."""
+    td, masses = env.reset(), []
+    for _ in range(steps):
+        masses.append(np.stack([model.body_mass[env.robot_bodies] for model in env.physics._models]))
+        td["arm", "action"] = torch.zeros(env.action_spec["arm", "action"].shape)
+        _, td = env.step_and_maybe_reset(td)
+    return np.stack(masses)
+
+
+def test_mass_randomisation_scales_each_robot_body_for_an_episode():
+    robot = {"arm": load_robot_config("generic3")}
+    plain = UNNEnv(Reacher(robot, time_limit=10), batch_size=4, seed=5)
+    randomised = UNNEnv(Reacher(robot, time_limit=10), batch_size=4, seed=5, body_mass_scales=(0.6, 1.4))
+    built = randomised.model.body_mass[randomised.robot_bodies].copy()
+    assert len(built) and all(randomised.model.body(b).name.startswith("arm/") for b in randomised.robot_bodies)
+    assert not plain.randomizes_masses and randomised.randomizes_masses
+    assert (_episode_masses(plain, 20) == built).all()
+    masses = _episode_masses(randomised, 30)
+    scale = masses / built
+    assert ((scale >= 0.6) & (scale <= 1.4)).all() and not np.allclose(scale, 1.0)
+    np.testing.assert_array_equal(randomised.model.body_mass[randomised.robot_bodies], built)  # the shared model
+    # One draw per episode (every simulation starts one each 10 steps), a new one the next.
+    episodes = scale.reshape(3, 10, *scale.shape[1:])
+    assert (episodes == episodes[:, :1]).all()
+    assert not np.array_equal(episodes[0, 0], episodes[1, 0])
+    bodies, models = randomised.robot_bodies, randomised.physics._models
+    inertia_scale = np.stack([m.body_inertia[bodies] for m in models]) / randomised.model.body_inertia[bodies]
+    mass_scale = np.stack([m.body_mass[bodies] for m in models]) / built
+    np.testing.assert_allclose(inertia_scale, np.repeat(mass_scale[..., None], 3, axis=-1))
+    plain.close(), randomised.close()
+
+
+def test_heavier_robot_bodies_change_the_motion():
+    """The drawn masses reach the physics: under the same controls the arm moves otherwise."""
+    robot = {"arm": load_robot_config("generic3")}
+    plain = UNNEnv(Reacher(robot), batch_size=2, seed=5)
+    randomised = UNNEnv(Reacher(robot), batch_size=2, seed=5, body_mass_scales=(1.4, 1.4))
+    action = torch.ones(plain.action_spec["arm", "action"].shape)
+    td_plain, td_randomised = plain.reset(), randomised.reset()
+    for _ in range(10):
+        td_plain["arm", "action"], td_randomised["arm", "action"] = action, action
+        td_plain, td_randomised = plain.step(td_plain)["next"], randomised.step(td_randomised)["next"]
+    assert not torch.allclose(td_plain["arm", "joint_vel"], td_randomised["arm", "joint_vel"])
+    plain.close(), randomised.close()
+
+
 def test_actuator_randomisation_rejects_bad_ranges():
     task = Reacher({"arm": load_robot_config("kuka")})
     with pytest.raises(ValueError, match="actuator_gains must be"):
         UNNEnv(task, batch_size=2, actuator_gains=(1.5, 0.5))
     with pytest.raises(ValueError, match="actuator_lock_probability must be in"):
         UNNEnv(task, batch_size=2, actuator_lock_probability=2.0)
+    with pytest.raises(ValueError, match="body_mass_scales must be"):
+        UNNEnv(task, batch_size=2, body_mass_scales=(0.0, 1.0))

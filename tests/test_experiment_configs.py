@@ -74,3 +74,15 @@ def test_the_0p15_experiment_asks_for_0p15_metres_a_second_and_changes_nothing_e
     before = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn", f"+row={row}",
                        f"task.target_speed={meant.task.target_speed}", f"task.speed_std={meant.task.speed_std}"])
     assert OmegaConf.to_container(meant) == OmegaConf.to_container(before)
+
+
+@pytest.mark.parametrize("experiment, randomisation", [
+    ("biped_0p15_actuator_gains", "env.actuator_gains=[0.7,1.3]"),
+    ("biped_0p15_body_masses", "env.body_mass_scales=[0.5,1.5]"),
+])
+@pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped_position/unn_l12_0"])
+def test_the_randomised_0p15_experiments_change_only_the_training_envs_randomisation(experiment, randomisation, row):
+    randomised = _compose([f"experiment={experiment}", f"+row={row}"])
+    plain = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}",
+                      randomisation])
+    assert OmegaConf.to_container(randomised) == OmegaConf.to_container(plain)

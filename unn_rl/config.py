@@ -225,6 +225,7 @@ class EnvConfig:
     stagger_episodes: bool = True  # the training env's first episodes end at random steps (UNNEnv's stagger)
     actuator_gains: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # training env (UNNEnv)
     actuator_lock_probability: float = 0.0  # training env: chance an actuator is held for an episode (UNNEnv)
+    body_mass_scales: list[float] = dataclasses.field(default_factory=lambda: [1.0, 1.0])  # training env (UNNEnv)
 
     def __post_init__(self):
         check_at_least_one(self, ("batch_size", "substeps", "nthread"))
@@ -233,6 +234,9 @@ class EnvConfig:
                     f"must be [low, high] with 0 <= low <= high, got {gains}")
         check_field(0 <= self.actuator_lock_probability <= 1, "actuator_lock_probability",
                     f"must be in [0, 1], got {self.actuator_lock_probability}")
+        scales = list(self.body_mass_scales)
+        check_field(len(scales) == 2 and 0 < scales[0] <= scales[1], "body_mass_scales",
+                    f"must be [low, high] with 0 < low <= high, got {scales}")
 
 
 @dataclasses.dataclass

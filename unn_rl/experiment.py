@@ -174,8 +174,8 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
         seed: the env's base seed.
         time_limit: episode length in policy steps; the task's own (``task.time_limit``) when None.
         training: a training env, whose first episodes are staggered when ``env.stagger_episodes``
-            is set, whose actuators are randomised as ``env.actuator_gains`` and
-            ``env.actuator_lock_probability`` say and whose task may start episodes in a later phase
+            is set, whose actuators and robot masses are randomised as ``env.actuator_gains``,
+            ``env.actuator_lock_probability`` and ``env.body_mass_scales`` say and whose task may start episodes in a later phase
             (:attr:`~unn_rl.envs.tasks.base.Task.training`); test envs run whole episodes from the
             start on the robots as built.
         robots: the robot on each limb; the configured ones when None (a co-body's:
@@ -190,7 +190,8 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
         task.time_limit = int(time_limit)
     task.training = training
     randomization = dict(actuator_gains=tuple(env.actuator_gains),
-                         actuator_lock_probability=env.actuator_lock_probability) if training else {}
+                         actuator_lock_probability=env.actuator_lock_probability,
+                         body_mass_scales=tuple(env.body_mass_scales)) if training else {}
     return UNNEnv(task, batch_size=batch_size, substeps=env.substeps, nthread=env.nthread, seed=seed,
                   stagger=training and env.stagger_episodes, **randomization)
 
