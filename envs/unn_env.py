@@ -176,9 +176,7 @@ class UNNEnv(EnvBase):
             if self.randomizes_actuators:
                 self._draw_actuator_gains(ids)
             if self.randomizes_masses:
-                for i in ids:
-                    scale = self._rngs[i].uniform(*self.body_mass_scales, len(self.robot_bodies))
-                    self.physics.scale_body_masses(i, self.robot_bodies, scale)
+                self._draw_body_masses(ids)
 
     @property
     def randomizes_actuators(self) -> bool:
@@ -197,6 +195,11 @@ class UNNEnv(EnvBase):
             gain = rng.uniform(*self.actuator_gains, nu)
             gain[rng.random(nu) < self.actuator_lock_probability] = 0.0
             self.actuator_gain[i] = gain
+
+    def _draw_body_masses(self, ids: np.ndarray) -> None:
+        for i in ids:
+            scale = self._rngs[i].uniform(*self.body_mass_scales, len(self.robot_bodies))
+            self.physics.scale_body_masses(i, self.robot_bodies, scale)
 
     def _checked_action(self, tensordict: TensorDictBase, limb: Limb) -> np.ndarray:
         key = keys.action(limb.name)

@@ -175,9 +175,9 @@ def make_env(settings: Settings, batch_size: int, seed: int, time_limit: int | N
         time_limit: episode length in policy steps; the task's own (``task.time_limit``) when None.
         training: a training env, whose first episodes are staggered when ``env.stagger_episodes``
             is set, whose actuators and robot masses are randomised as ``env.actuator_gains``,
-            ``env.actuator_lock_probability`` and ``env.body_mass_scales`` say and whose task may start episodes in a later phase
-            (:attr:`~unn_rl.envs.tasks.base.Task.training`); test envs run whole episodes from the
-            start on the robots as built.
+            ``env.actuator_lock_probability`` and ``env.body_mass_scales`` say and whose task may
+            start episodes in a later phase (:attr:`~unn_rl.envs.tasks.base.Task.training`); test
+            envs run whole episodes from the start on the robots as built.
         robots: the robot on each limb; the configured ones when None (a co-body's:
             ``settings.co_robots``).
 
