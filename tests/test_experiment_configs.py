@@ -76,13 +76,15 @@ def test_the_0p15_experiment_asks_for_0p15_metres_a_second_and_changes_nothing_e
     assert OmegaConf.to_container(meant) == OmegaConf.to_container(before)
 
 
-@pytest.mark.parametrize("experiment, randomisation", [
-    ("biped_0p15_actuator_gains", "env.actuator_gains=[0.7,1.3]"),
-    ("biped_0p15_body_masses", "env.body_mass_scales=[0.5,1.5]"),
+@pytest.mark.parametrize("experiment, changes", [
+    ("biped_0p15_actuator_gains", ["env.actuator_gains=[0.7,1.3]"]),
+    ("biped_0p15_body_masses", ["env.body_mass_scales=[0.5,1.5]"]),
+    ("biped_0p15_speed_only_actuator_gains", ["env.actuator_gains=[0.7,1.3]", "task.reward_weights.forward=0.0",
+                                              "task.reward_weights.backward=0.0"]),
 ])
 @pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped_position/unn_l12_0"])
-def test_the_randomised_0p15_experiments_change_only_the_training_envs_randomisation(experiment, randomisation, row):
-    randomised = _compose([f"experiment={experiment}", f"+row={row}"])
+def test_the_0p15_variants_change_only_what_their_configs_name(experiment, changes, row):
+    variant = _compose([f"experiment={experiment}", f"+row={row}"])
     plain = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}",
-                      randomisation])
-    assert OmegaConf.to_container(randomised) == OmegaConf.to_container(plain)
+                      *changes])
+    assert OmegaConf.to_container(variant) == OmegaConf.to_container(plain)
