@@ -46,6 +46,8 @@ def test_report_writes_the_table_and_curves(multirun, tmp_path, capsys):
     table = (tmp_path / "table.md").read_text()
     assert "| UNN original | Kuka | 100% |" in table and "18.74" in table and "Recovery residual" in table
     assert (tmp_path / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    seeds = (tmp_path / "seeds.md").read_text()
+    assert "| UNN original | Kuka | 100% | 0 |" in seeds and "| UNN original | Kuka | 100% | 1 |" in seeds
     provenance = json.loads((tmp_path / "provenance.json").read_text())
     assert provenance["jobs"] == 22 and provenance["commits"] and provenance["job_wall_s_sum"] > 0
     assert provenance["versions"]["mujoco"] == [mujoco.__version__]  # the physics a result was made with
@@ -119,6 +121,24 @@ def test_table_keeps_the_papers_share_when_our_original_scored_nothing():
     table = report.markdown_table([row("original", 800.0, None, [0.0, 0.0]), row("transfer", 200.0, "original", [5.0, 7.0])])
     transfer = table.splitlines()[-1]
     assert "| n/a (original 0) | 25% |" in transfer, transfer
+
+
+def test_the_seed_table_gives_each_seeds_share_of_its_own_original_and_the_episodes_that_ended_early():
+    def job(seed, scores, lengths):
+        return {"seed": seed, "episodes": np.asarray(scores, dtype=np.float64), "time_limit": 10,
+                "lengths": np.asarray(lengths, dtype=np.float64), "returns": np.asarray(scores, dtype=np.float64)}
+
+    def row(name, kept_of, jobs):
+        return {"row": {"name": name, "case": name, "config": "c", "training": "0%", "kept_of": kept_of}, "jobs": jobs}
+
+    table = report.seed_table([row("original", None, [job(0, [4.0, 4.0], [10, 10]), job(1, [1.0, 1.0], [10, 10])]),
+                               row("transfer", "original", [job(0, [2.0, 2.0], [10, 3]), job(1, [1.0, 1.0], [10, 10])])])
+    lines = table.splitlines()
+    assert lines[2] == "| original | c | 0% | 0 | 4.00 |  | 10 | 4 | 0 of 2 |"
+    assert lines[4] == "| transfer | c | 0% | 0 | 2.00 | 50% | 6 | 2 | 1 of 2 |"
+    assert lines[5] == "| transfer | c | 0% | 1 | 1.00 | 100% | 10 | 1 | 0 of 2 |"
+    # The seeds weigh alike: (50% + 100%) / 2, where the share of the means would be 1.5 / 2.5 = 60%.
+    assert lines[6] == "| transfer | c | 0% | mean of the seeds | 1.50 | 75% | | | |"
 
 
 def test_a_row_without_curves_gets_no_panel():

@@ -76,6 +76,9 @@ def _load_job(folder: str, metric: str | None = None) -> dict[str, Any] | None:
     return {"folder": folder, "row": row, "seed": config.get("env", {}).get("seed"),
             "panel": _reward_panel(config.get("mode", {})),
             "episodes": np.asarray(evaluation[kind][name], dtype=np.float64), "info": info,
+            "lengths": np.asarray(evaluation["length"], dtype=np.float64),
+            "returns": np.asarray(evaluation["return"], dtype=np.float64),
+            "time_limit": config.get("task", {}).get("time_limit"),
             "curve": _read_curve(os.path.join(folder, "progress.csv"))}
 
 
@@ -172,6 +175,37 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def seed_table(rows: list[dict[str, Any]]) -> str:
+    """Each row seed by seed: its metric, the share kept of the same seed's original, episode length and return.
+
+    "Ended early" counts the test episodes shorter than the task's time limit (a fall, on the
+    biped). A transfer row ends with its seeds' means and the mean of their shares, which weighs
+    each seed alike, where ``markdown_table``'s share is of the means over all seeds.
+    """
+    means = {(r["row"]["name"], job["seed"]): float(job["episodes"].mean()) for r in rows for job in r["jobs"]}
+    lines = ["| Case | Config | Training | Seed | Ours (mean) | Kept (of the seed's original) | Episode length | "
+             "Return | Ended early |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        row, shares = r["row"], []
+        for job in r["jobs"]:
+            mean, kept = means[(row["name"], job["seed"])], ""
+            base = means.get((row["kept_of"], job["seed"])) if row["kept_of"] else None
+            if base is not None:
+                kept = f"{100 * mean / base:.0f}%" if base else "n/a (original 0)"
+            if base:
+                shares.append(mean / base)
+            lengths, early = job["lengths"], ""
+            if job["time_limit"] is not None:
+                early = f"{int(np.sum(lengths < job['time_limit']))} of {len(lengths)}"
+            lines.append(f"| {row['case']} | {row['config']} | {row['training']} | {job['seed']} | {mean:.2f} | {kept} | "
+                         f"{lengths.mean():.0f} | {job['returns'].mean():.0f} | {early} |")
+        if shares:
+            seed_means = [means[(row["name"], job["seed"])] for job in r["jobs"]]
+            lines.append(f"| {row['case']} | {row['config']} | {row['training']} | mean of the seeds | "
+                         f"{np.mean(seed_means):.2f} | {100 * np.mean(shares):.0f}% | | | |")
+    return "\n".join(lines) + "\n"
+
+
 def curve_panels(rows: list[dict[str, Any]]) -> dict[str, list[tuple[dict[str, Any], list]]]:
     """The rows that have learning curves (a zero-shot row has none), with them, by reward panel."""
     panels = collections.OrderedDict()
@@ -212,7 +246,9 @@ def plot_curves(rows: list[dict[str, Any]], path: str, title: str) -> str:
 
 def write_report(multirun_dir: str, out: str, title: str, metric: str | None = None,
                  finished_only: bool = False) -> dict[str, str]:
-    """Writes ``table.md``, ``curves.png`` and ``provenance.json`` (commits, package versions, wall time) to ``out``.
+    """Writes ``table.md``, ``seeds.md`` (each seed's figures), ``curves.png`` and ``provenance.json`` to ``out``.
+
+    ``provenance.json`` holds the commits, package versions and wall time of the jobs.
 
     ``metric`` replaces every row's metric (see :func:`load_rows`). With ``finished_only`` the
     jobs that have not finished are left out, and ``provenance.json`` names them.
@@ -223,6 +259,9 @@ def write_report(multirun_dir: str, out: str, title: str, metric: str | None = N
     table_path = os.path.join(out, "table.md")
     with open(table_path, "w") as f:
         f.write(markdown_table(rows))
+    seeds_path = os.path.join(out, "seeds.md")
+    with open(seeds_path, "w") as f:
+        f.write(seed_table(rows))
     curves_path = plot_curves(rows, os.path.join(out, "curves.png"), title)
     infos = [job["info"] for r in rows for job in r["jobs"]]
     versions = collections.defaultdict(set)  # each package's versions over the jobs that recorded them
@@ -242,7 +281,7 @@ def write_report(multirun_dir: str, out: str, title: str, metric: str | None = N
     provenance_path = os.path.join(out, "provenance.json")
     with open(provenance_path, "w") as f:
         json.dump(provenance, f, indent=1)
-    return {"table": table_path, "curves": curves_path, "provenance": provenance_path}
+    return {"table": table_path, "seeds": seeds_path, "curves": curves_path, "provenance": provenance_path}
 
 
 def main(argv: list[str] | None = None) -> int:
