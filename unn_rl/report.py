@@ -180,7 +180,14 @@ def seed_table(rows: list[dict[str, Any]]) -> str:
 
     "Ended early" counts the test episodes shorter than the task's time limit (a fall, on the
     biped). A transfer row ends with its seeds' means and the mean of their shares, which weighs
-    each seed alike, where ``markdown_table``'s share is of the means over all seeds.
+    each seed alike, where ``markdown_table``'s share is of the means over all seeds; a seed whose
+    original scored 0 has no share and is left out of that mean.
+
+    Args:
+        rows: the rows of :func:`load_rows`.
+
+    Returns:
+        The Markdown table, a line per job and one more per transfer row.
     """
     means = {(r["row"]["name"], job["seed"]): float(job["episodes"].mean()) for r in rows for job in r["jobs"]}
     lines = ["| Case | Config | Training | Seed | Ours (mean) | Kept (of the seed's original) | Episode length | "
