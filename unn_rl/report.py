@@ -154,6 +154,11 @@ def performance(jobs: list[dict[str, Any]], seed: int = 0) -> tuple[float, float
     return mean, float(low), float(high)
 
 
+def _kept(value: float, original: float) -> str:
+    """The share of its original's figure a transfer keeps, as the tables print it."""
+    return f"{100 * value / original:.0f}%" if original else "n/a (original 0)"
+
+
 def markdown_table(rows: list[dict[str, Any]]) -> str:
     """The paper's table layout with our figures beside the paper's and the share each transfer keeps."""
     figures = {r["row"]["name"]: performance(r["jobs"]) for r in rows}
@@ -165,7 +170,7 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
         kept = paper_kept = ""
         base = row["kept_of"]
         if base and base in figures:
-            kept = f"{100 * mean / figures[base][0]:.0f}%" if figures[base][0] else "n/a (original 0)"
+            kept = _kept(mean, figures[base][0])
             base_paper = next(x["row"]["paper"] for x in rows if x["row"]["name"] == base)
             if row["paper"] is not None and base_paper:
                 paper_kept = f"{100 * row['paper'] / base_paper:.0f}%"
@@ -193,12 +198,13 @@ def seed_table(rows: list[dict[str, Any]]) -> str:
     lines = ["| Case | Config | Training | Seed | Ours (mean) | Kept (of the seed's original) | Episode length | "
              "Return | Ended early |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        row, shares = r["row"], []
+        row, seed_means, shares = r["row"], [], []
         for job in r["jobs"]:
             mean, kept = means[(row["name"], job["seed"])], ""
+            seed_means.append(mean)
             base = means.get((row["kept_of"], job["seed"])) if row["kept_of"] else None
             if base is not None:
-                kept = f"{100 * mean / base:.0f}%" if base else "n/a (original 0)"
+                kept = _kept(mean, base)
             if base:
                 shares.append(mean / base)
             lengths, early = job["lengths"], ""
@@ -207,7 +213,6 @@ def seed_table(rows: list[dict[str, Any]]) -> str:
             lines.append(f"| {row['case']} | {row['config']} | {row['training']} | {job['seed']} | {mean:.2f} | {kept} | "
                          f"{lengths.mean():.0f} | {job['returns'].mean():.0f} | {early} |")
         if shares:
-            seed_means = [means[(row["name"], job["seed"])] for job in r["jobs"]]
             lines.append(f"| {row['case']} | {row['config']} | {row['training']} | mean of the seeds | "
                          f"{np.mean(seed_means):.2f} | {100 * np.mean(shares):.0f}% | | | |")
     return "\n".join(lines) + "\n"
