@@ -144,6 +144,21 @@ def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
     env.close()
 
 
+def test_a_forward_cap_pays_no_forward_speed_above_it():
+    cap = 0.3
+    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, forward_cap=cap, reward_weights={"forward": 1.0})
+    td = env.reset()
+    generator = torch.Generator().manual_seed(2)
+    speeds = []
+    for _ in range(20):
+        td = _random_step(env, td, generator)
+        speeds.append(_pelvis_velocity(env)[3])
+        assert td["reward"].flatten().item() == pytest.approx(min(max(speeds[-1], 0.0), cap), abs=1e-3)
+    assert min(speeds) < 0 < cap - 1e-2 < max(speeds)  # the cap and the floor at 0 both bit
+    assert any(1e-2 < speed < cap - 1e-2 for speed in speeds)  # and speeds between were paid as they are
+    env.close()
+
+
 def test_speed_pays_the_forward_speed_near_its_target_as_a_gaussian():
     target, std = 0.05, 0.02
     env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, target_speed=target, speed_std=std,
@@ -368,6 +383,8 @@ def test_bad_robots_and_postures_are_refused():
                   target_speed=float("nan"))
     with pytest.raises(ValueError, match="speed_window must be a whole number of policy steps >= 1 or null, got 0"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, speed_window=0)
+    with pytest.raises(ValueError, match="forward_cap must be a positive finite speed or null, got 0"):
+        BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, forward_cap=0)
     with pytest.raises(ValueError, match="gait_period must be a positive duration in seconds or null, got 0"):
         BipedWalk({"left": load_robot_config("leg_type1"), "right": load_robot_config("leg_type1")}, gait_period=0)
     with pytest.raises(ValueError, match=r"gait_swing_fraction must be in \(0, 1\)"):

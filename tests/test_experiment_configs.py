@@ -81,10 +81,11 @@ def test_the_0p15_experiment_asks_for_0p15_metres_a_second_and_changes_nothing_e
     ("biped_0p15_body_masses", ["env.body_mass_scales=[0.5,1.5]"]),
     ("biped_0p15_speed_only_actuator_gains", ["env.actuator_gains=[0.7,1.3]", "task.reward_weights.forward=0.0",
                                               "task.reward_weights.backward=0.0"]),
+    ("biped_0p15_forward_cap_actuator_gains", ["env.actuator_gains=[0.7,1.3]", "task.forward_cap=1.5"]),
 ])
 @pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped_position/unn_l12_0"])
 def test_the_0p15_variants_change_only_what_their_configs_name(experiment, changes, row):
     variant = _compose([f"experiment={experiment}", f"+row={row}"])
     plain = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}",
                       *changes])
-    assert OmegaConf.to_container(variant) == OmegaConf.to_container(plain)
+    assert OmegaConf.to_container(variant, resolve=True) == OmegaConf.to_container(plain, resolve=True)

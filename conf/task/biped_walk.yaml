@@ -14,6 +14,7 @@ gait_swing_fraction: 0.4      # share of each period the clock swings a foot (th
 target_speed: 0.15            # length units a second: the forward speed the speed term pays most for
 speed_std: 0.1                # length units a second: the speed error at which the speed term falls to exp(-1)
 speed_window: null            # policy steps: the speed term's speed is the pelvis's displacement over them; null: its velocity
+forward_cap: null             # length units a second: the forward term pays no more above it (not in the paper); null: no cap
 # Start stance bias, the knee-back semi-folded postures the leg output modules are trained towards
 # (scripts/train_pretrained.sh reads them from here).
 posture: {leg_type1: [0.6, 0.0, -1.2], leg_type2: [0.5, 0.0, -1.2, 0.9]}

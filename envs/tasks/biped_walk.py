@@ -28,7 +28,8 @@ module reads the tilt from the feet's orientations, which depend on the leg.
 With ``gait_period``, 2 more: the sine and cosine of a gait clock's phase, which starts at 0
 with each episode and turns once every ``gait_period`` seconds.
 
-Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0), ``lateral`` = exp(-|P_l|), ``height`` =
+Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0) (not in the paper: at most ``forward_cap``,
+if set), ``lateral`` = exp(-|P_l|), ``height`` =
 exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit`` metres (1: in
 metres; the authors' Unity biped is about ten times ours, so 0.1 puts Eqs. 11-13 in its units).
 Not in the paper: ``backward`` = min(V_f, 0), weight 0 by default. Eq. 11 pays a pelvis that rocks
@@ -153,6 +154,9 @@ class BipedWalk(Task):
         speed_window: policy steps over which ``speed`` measures the forward speed, as the
             pelvis's displacement over them (over the steps so far early in an episode), so that
             rocking in place earns what standing does; None: the pelvis's velocity at the step's end.
+        forward_cap: the forward speed (length units a second) above which ``forward`` pays no
+            more, so that with a ``speed`` term at the same target the reward peaks there and
+            does not rise with speed past it; None: no cap (Eq. 11).
     """
 
     name = "biped_walk"
@@ -189,6 +193,7 @@ class BipedWalk(Task):
         target_speed: float = 0.15,
         speed_std: float = 0.1,
         speed_window: int | None = None,
+        forward_cap: float | None = None,
     ):
         super().__init__(robots, reward_weights or {"forward": 1.0, "lateral": 1.0, "height": 1.0}, time_limit)
         posture = dict(posture or {})
@@ -229,6 +234,9 @@ class BipedWalk(Task):
             raise ValueError(f"biped_walk speed_window must be a whole number of policy steps >= 1 or null, "
                              f"got {speed_window!r}")
         self.speed_window = speed_window
+        if forward_cap is not None and not (np.isfinite(forward_cap) and forward_cap > 0):
+            raise ValueError(f"biped_walk forward_cap must be a positive finite speed or null, got {forward_cap}")
+        self.forward_cap = np.inf if forward_cap is None else forward_cap
         self.task_obs_dim = type(self).task_obs_dim + (3 if observe_tilt else 0) + (2 if gait_period else 0)
         self.stance_depth, self.hip_width = stance_depth, hip_width
         self.pelvis_size, self.pelvis_mass = tuple(pelvis_size), pelvis_mass
@@ -398,7 +406,7 @@ class BipedWalk(Task):
     def reward_terms(self, physics: BatchedPhysics, sensordata: np.ndarray) -> dict[str, torch.Tensor]:
         pos, _, vel, _ = self.pelvis(physics)
         pos, vel = pos / self.length_unit, vel / self.length_unit
-        return {"forward": torch.from_numpy(np.maximum(vel[:, 0], 0.0)),
+        return {"forward": torch.from_numpy(np.clip(vel[:, 0], 0.0, self.forward_cap)),
                 "lateral": torch.from_numpy(np.exp(-np.abs(pos[:, 1]))),
                 "height": torch.from_numpy(np.exp(-np.abs(pos[:, 2] - self.start_height / self.length_unit))),
                 "backward": torch.from_numpy(np.minimum(vel[:, 0], 0.0)),
