@@ -131,32 +131,36 @@ def test_reward_terms_are_eqs_11_to_13_in_the_length_unit(unit):
     env.close()
 
 
-def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
-    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, reward_weights={"forward": 1.0, "backward": 1.0})
+def _forward_speeds_and_rewards(steps=20, **kwargs):
+    """``steps`` random-action steps of a planar Leg Type 1/1 biped built with ``kwargs``.
+
+    Returns:
+        The pelvis's forward speed (m/s, from MuJoCo) and the reward after each step.
+    """
+    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, **kwargs)
     td = env.reset()
     generator = torch.Generator().manual_seed(2)
-    speeds = []
-    for _ in range(20):
+    speeds, rewards = [], []
+    for _ in range(steps):
         td = _random_step(env, td, generator)
         speeds.append(_pelvis_velocity(env)[3])
-        assert td["reward"].flatten().item() == pytest.approx(speeds[-1], abs=1e-3)
-    assert min(speeds) < -1e-3 < 1e-3 < max(speeds)  # both signs were paid
+        rewards.append(td["reward"].flatten().item())
     env.close()
+    return np.array(speeds), np.array(rewards)
+
+
+def test_forward_and_backward_at_equal_weights_pay_the_signed_forward_speed():
+    speeds, rewards = _forward_speeds_and_rewards(reward_weights={"forward": 1.0, "backward": 1.0})
+    np.testing.assert_allclose(rewards, speeds, atol=1e-3)
+    assert speeds.min() < -1e-3 < 1e-3 < speeds.max()  # both signs were paid
 
 
 def test_a_forward_cap_pays_no_forward_speed_above_it():
     cap = 0.3
-    env = _env("leg_type1", "leg_type1", batch_size=1, planar=True, forward_cap=cap, reward_weights={"forward": 1.0})
-    td = env.reset()
-    generator = torch.Generator().manual_seed(2)
-    speeds = []
-    for _ in range(20):
-        td = _random_step(env, td, generator)
-        speeds.append(_pelvis_velocity(env)[3])
-        assert td["reward"].flatten().item() == pytest.approx(min(max(speeds[-1], 0.0), cap), abs=1e-3)
-    assert min(speeds) < 0 < cap - 1e-2 < max(speeds)  # the cap and the floor at 0 both bit
-    assert any(1e-2 < speed < cap - 1e-2 for speed in speeds)  # and speeds between were paid as they are
-    env.close()
+    speeds, rewards = _forward_speeds_and_rewards(forward_cap=cap, reward_weights={"forward": 1.0})
+    np.testing.assert_allclose(rewards, np.clip(speeds, 0.0, cap), atol=1e-3)
+    assert speeds.min() < 0 < cap + 1e-2 < speeds.max()  # the floor at 0 and the cap both bit
+    assert ((speeds > 1e-2) & (speeds < cap - 1e-2)).any()  # and speeds between were paid as they are
 
 
 def test_speed_pays_the_forward_speed_near_its_target_as_a_gaussian():
