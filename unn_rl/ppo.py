@@ -13,8 +13,11 @@ A run lives in one folder (:mod:`unn_rl.checkpoint`, :mod:`unn_rl.run_logging`):
     wandb/          the wandb run (offline unless the logger config says otherwise)
 
 Started again on the same folder it resumes from the checkpoint; the CSV then holds every logged
-batch exactly once. A task module may train on several bodies at once (:class:`CoBody`): one
-collector per body, each batch split evenly between them, one critic on the task module's inputs.
+batch exactly once. The simulations' states are not checkpointed: a resumed run starts new
+episodes, so its first batches' episode means count only the episodes that end early (a dip in
+the return curve at the resume that is not a loss of skill). A task module may train on several
+bodies at once (:class:`CoBody`): one collector per body, each batch split evenly between them,
+one critic on the task module's inputs.
 """
 from __future__ import annotations
 
