@@ -29,9 +29,9 @@ With ``gait_period``, 2 more: the sine and cosine of a gait clock's phase, which
 with each episode and turns once every ``gait_period`` seconds.
 
 Reward terms (Eqs. 10-13): ``forward`` = max(V_f, 0) (not in the paper: at most ``forward_cap``,
-if set), ``lateral`` = exp(-|P_l|), ``height`` =
-exp(-|P_v - P_v0|) with P_v0 the start height, lengths in units of ``length_unit`` metres (1: in
-metres; the authors' Unity biped is about ten times ours, so 0.1 puts Eqs. 11-13 in its units).
+if set), ``lateral`` = exp(-|P_l|), ``height`` = exp(-|P_v - P_v0|) with P_v0 the start height,
+lengths in units of ``length_unit`` metres (1: in metres; the authors' Unity biped is about ten
+times ours, so 0.1 puts Eqs. 11-13 in its units).
 Not in the paper: ``backward`` = min(V_f, 0), weight 0 by default. Eq. 11 pays a pelvis that rocks
 back and forth in place for every forward swing; at weight 1 the two terms sum to V_f, which pays
 only for net forward motion. ``air_time`` (legged_gym's feet air time): at each foot's touchdown,
