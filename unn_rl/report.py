@@ -173,7 +173,7 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
             kept = _kept(mean, figures[base][0])
             base_paper = next(x["row"]["paper"] for x in rows if x["row"]["name"] == base)
             if row["paper"] is not None and base_paper:
-                paper_kept = f"{100 * row['paper'] / base_paper:.0f}%"
+                paper_kept = _kept(row["paper"], base_paper)
         paper = "" if row["paper"] is None else f"{row['paper']:g}"
         lines.append(f"| {row['case']} | {row['config']} | {row['training']} | {mean:.2f} [{low:.2f}, {high:.2f}] | "
                      f"{episodes} | {paper} | {kept} | {paper_kept} |")
