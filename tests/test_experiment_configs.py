@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
-from omegaconf import OmegaConf
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import OmegaConf, open_dict
 
 from unn_rl.conf import CONF_DIR
 from unn_rl.experiment import settings_from_overrides
@@ -84,9 +85,22 @@ def test_the_0p15_experiment_asks_for_0p15_metres_a_second_and_changes_nothing_e
     ("biped_0p15_forward_cap_actuator_gains", ["env.actuator_gains=[0.7,1.3]", "task.forward_cap=1.5"]),
     ("biped_0p15_forward_cap_body_masses", ["env.body_mass_scales=[0.5,1.5]", "task.forward_cap=1.5"]),
 ])
-@pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped_position/unn_l12_0"])
+@pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped_position/unn_l12_0",
+                                 "biped/ppo_original", "biped_servo/ppo_l12_0"])
 def test_the_0p15_variants_change_only_what_their_configs_name(experiment, changes, row):
-    variant = _compose([f"experiment={experiment}", f"+row={row}"])
-    plain = _compose(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}",
-                      *changes])
-    assert OmegaConf.to_container(variant, resolve=True) == OmegaConf.to_container(plain, resolve=True)
+    same_folder = "hydra.sweep.dir=multirun/compared"  # each experiment names its own
+    variant = _resolved([f"experiment={experiment}", f"+row={row}", same_folder])
+    plain = _resolved(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}",
+                       *changes, same_folder])
+    assert variant == plain
+
+
+def _resolved(overrides):
+    """The composed config, its interpolations resolved as in a multirun (the sweep folder in the
+    transfer rows' module paths); the run folder, set only once a job runs, left out."""
+    cfg = _compose(overrides, hydra=True)
+    HydraConfig.instance().set_config(cfg)
+    with open_dict(cfg):
+        cfg.pop("hydra")
+        cfg.pop("run_dir")
+    return OmegaConf.to_container(cfg, resolve=True)
