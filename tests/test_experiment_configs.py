@@ -31,6 +31,17 @@ def _compose(overrides, hydra=False):
         return compose("config", overrides=list(overrides), return_hydra_config=hydra)
 
 
+def _resolved(overrides):
+    """The composed config, its interpolations resolved as in a multirun (the sweep folder in the
+    transfer rows' module paths); the run folder, set only once a job runs, left out."""
+    cfg = _compose(overrides, hydra=True)
+    HydraConfig.instance().set_config(cfg)
+    with open_dict(cfg):
+        cfg.pop("hydra")
+        cfg.pop("run_dir")
+    return OmegaConf.to_container(cfg, resolve=True)
+
+
 @pytest.mark.parametrize("experiment", EXPERIMENTS)
 def test_every_row_of_a_shipped_experiment_composes_and_its_originals_pass_the_checks(experiment):
     rows = _compose([f"experiment={experiment}"], hydra=True).hydra.sweeper.params["+row"].split(",")
@@ -93,14 +104,3 @@ def test_the_0p15_variants_change_only_what_their_configs_name(experiment, chang
     plain = _resolved(["experiment=biped_planar_gait_speed_window_round_position_no_turn_0p15", f"+row={row}",
                        *changes, same_folder])
     assert variant == plain
-
-
-def _resolved(overrides):
-    """The composed config, its interpolations resolved as in a multirun (the sweep folder in the
-    transfer rows' module paths); the run folder, set only once a job runs, left out."""
-    cfg = _compose(overrides, hydra=True)
-    HydraConfig.instance().set_config(cfg)
-    with open_dict(cfg):
-        cfg.pop("hydra")
-        cfg.pop("run_dir")
-    return OmegaConf.to_container(cfg, resolve=True)
