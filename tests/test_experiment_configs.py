@@ -5,11 +5,10 @@ from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import OmegaConf, open_dict
 
 from unn_rl.conf import CONF_DIR
-from unn_rl.experiment import settings_from_overrides
+from unn_rl.experiment import compose_run_config, settings_from_overrides
 
 EXPERIMENTS = sorted(path.stem for path in Path(CONF_DIR, "experiment").glob("*.yaml"))
 
@@ -34,10 +33,8 @@ def _compose(overrides, hydra=False):
 def _resolved(overrides):
     """The composed config, its interpolations resolved as in a multirun (the sweep folder in the
     transfer rows' module paths); the run folder, set only once a job runs, left out."""
-    cfg = _compose(overrides, hydra=True)
-    HydraConfig.instance().set_config(cfg)
+    cfg = compose_run_config(overrides)
     with open_dict(cfg):
-        cfg.pop("hydra")
         cfg.pop("run_dir")
     return OmegaConf.to_container(cfg, resolve=True)
 

@@ -133,11 +133,30 @@ def check_config(cfg: DictConfig) -> Settings:
     return settings
 
 
+def compose_run_config(overrides: Sequence[str]) -> DictConfig:
+    """The config ``train.py`` composes under these overrides, outside a Hydra run.
+
+    ``${hydra:...}`` interpolations (the transfer rows name their sweep folder) resolve as in a
+    run; ``run_dir``, which Hydra sets once a job starts, is left for the caller to set.
+
+    Args:
+        overrides: ``train.py`` command-line overrides.
+
+    Returns:
+        The config, without its ``hydra`` section.
+    """
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=list(overrides), return_hydra_config=True)
+    HydraConfig.instance().set_config(cfg)
+    with open_dict(cfg):
+        cfg.pop("hydra")
+    return cfg
+
+
 def settings_from_overrides(overrides: Sequence[str]) -> Settings:
     """The checked settings ``train.py`` runs with under these overrides, for tools that build its parts.
 
-    ``${hydra:...}`` interpolations (the transfer rows name their sweep folder) resolve as in a
-    run; no run folder is made.
+    Composed by :func:`compose_run_config`; no run folder is made.
 
     Args:
         overrides: ``train.py`` command-line overrides.
@@ -145,11 +164,8 @@ def settings_from_overrides(overrides: Sequence[str]) -> Settings:
     Returns:
         The settings.
     """
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=list(overrides), return_hydra_config=True)
-    HydraConfig.instance().set_config(cfg)
+    cfg = compose_run_config(overrides)
     with open_dict(cfg), tempfile.TemporaryDirectory() as run_dir:
-        cfg.pop("hydra")
         cfg.run_dir = run_dir
         return check_config(cfg)
 
