@@ -92,6 +92,7 @@ def test_the_0p15_experiment_asks_for_0p15_metres_a_second_and_changes_nothing_e
                                               "task.reward_weights.backward=0.0"]),
     ("biped_0p15_forward_cap_actuator_gains", ["env.actuator_gains=[0.7,1.3]", "task.forward_cap=1.5"]),
     ("biped_0p15_forward_cap_body_masses", ["env.body_mass_scales=[0.5,1.5]", "task.forward_cap=1.5"]),
+    ("biped_0p15_forward_cap_wide_actuator_gains", ["env.actuator_gains=[0.5,1.5]", "task.forward_cap=1.5"]),
 ])
 @pytest.mark.parametrize("row", ["biped_position_no_turn/unn_original", "biped_position/unn_l12_0",
                                  "biped/ppo_original", "biped_servo/ppo_l12_0"])
